@@ -1,0 +1,27 @@
+// Hook through which terms other than the beams' own (contact) enter the static
+// solver. The solver knows nothing about contact: it calls these at fixed points
+// of a sub-step and assembles what they add.
+#pragma once
+
+#include "beams/model.hpp"
+#include "beams/model_state.hpp"
+#include "beams/system_assembly.hpp"
+
+namespace bc {
+
+class ForceContribution {
+ public:
+  virtual ~ForceContribution() = default;
+  /// Once per sub-step attempt, before its first Newton iteration, with the
+  /// converged state (u = α = 0 except for prescribed values).
+  virtual void begin_substep(const Model& model, const ModelState& state) = 0;
+  /// Add residual and (if assembly.with_tangent()) tangent for the current state.
+  /// Returns false when an evaluation failed (the solver then bisects).
+  virtual bool assemble(const Model& model, const ModelState& state, SystemAssembly& assembly) = 0;
+  /// The sub-step converged with `state` (before commit_state is applied).
+  virtual void commit(const Model& model, const ModelState& state) = 0;
+  /// The sub-step attempt is abandoned; return to the last committed history.
+  virtual void rollback() = 0;
+};
+
+}  // namespace bc

@@ -1,0 +1,79 @@
+// Static, geometrically nonlinear solve of a model (formulation.md §2): load steps
+// split into sub-steps, full Newton–Raphson on the free DOFs, automatic bisection
+// of a failed sub-step down to a minimum size and growth after easy ones.
+//
+// Convergence per iteration, as in the paper's appendix:
+//   L-error = max-norm of the residual on the free DOFs [N, N m]
+//   D-error = max-norm of the DOF increment of the iteration [m, rad]
+// A sub-step converges when L-error ≤ max(residual_tolerance, relative_tolerance ·
+// force scale) and D-error ≤ increment_tolerance, or when L-error falls below the
+// tolerance after at least one iteration. A sub-step fails on NaN/Inf, on the
+// iteration cap, on a failed force contribution or on a singular tangent.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "beams/force_contribution.hpp"
+#include "beams/model.hpp"
+#include "beams/model_state.hpp"
+
+namespace bc {
+
+struct NewtonRecord {
+  int substep = 0;  ///< 1-based index of the sub-step being attempted
+  double time = 0.0;
+  int iteration = 0;  ///< 1-based
+  double l_error = 0.0;
+  double d_error = 0.0;
+};
+
+struct SubstepRecord {
+  int substep = 0;  ///< 1-based, counts converged sub-steps
+  double time = 0.0;
+  int iterations = 0;
+  bool converged = false;
+  int bisections = 0;  ///< bisections needed before this sub-step converged
+};
+
+/// Reaction force and moment per node (zero where free), global frame.
+struct NodeReaction {
+  Vec3 force = Vec3::Zero();
+  Vec3 moment = Vec3::Zero();
+};
+
+struct SolveResult {
+  bool converged = false;
+  int substeps = 0;            ///< converged sub-steps
+  int bisections = 0;          ///< total
+  int newton_iterations = 0;   ///< total over all attempts
+  double final_time = 0.0;     ///< time of the last converged sub-step
+  std::string failure;         ///< empty when converged
+  double linear_solve_time_s = 0.0;
+  double assembly_time_s = 0.0;
+  double contact_time_s = 0.0;
+};
+
+/// Callbacks of a solve; all optional.
+struct SolveObserver {
+  std::function<void(const NewtonRecord&)> on_iteration;
+  /// After each converged sub-step, with the committed state and the reactions.
+  std::function<void(const SubstepRecord&, const ModelState&, const std::vector<NodeReaction>&)>
+      on_substep;
+  /// Before each attempt: (converged sub-steps so far, time being attempted, step name).
+  std::function<void(int, double, const std::string&)> on_attempt;
+};
+
+/// Run all load steps of the model from `state` (normally initial_state(model)).
+/// `contact` may be null.
+SolveResult solve_static(const Model& model, ModelState& state, ForceContribution* contact,
+                         const SolveObserver& observer);
+
+/// Assemble beam internal forces, external loads at `time` and contact into `assembly`
+/// for the current state. Exposed for benchmarks and tests.
+void assemble_beams(const Model& model, const ModelState& state, SystemAssembly& assembly);
+
+}  // namespace bc

@@ -1,0 +1,78 @@
+// Superelliptical beam cross-section |x/a|ⁿ + |y/b|ⁿ = 1, n ≥ 2 (formulation.md §2–3).
+//
+// Boundary curve, parameterized by the polar angle θ (periodic on [0, 2π)):
+//   ρ(θ) = (|cos θ|ⁿ + |sin θ|ⁿ)^(−1/n)
+//   c(θ) = ρ(θ) [a cos θ, b sin θ, 0]ᵀ         in the section frame (local e1, e2; axis e3)
+// with closed-form derivatives ρ', ρ'', ρ''' and c', c'', c''' (bounded for n ≥ 2,
+// exact at θ = kπ/2 where |cos| or |sin| vanishes).
+//
+// Section constants (SI units, m², m⁴):
+//   A  = 4ab Γ(1/n)² / (n² Γ(1 + 2/n))
+//   I1 = ∫ y² dA = 4ab³ Γ(1/n) Γ(3/n) / (n² Γ(1 + 4/n))     (bending about e1)
+//   I2 = ∫ x² dA = 4a³b Γ(3/n) Γ(1/n) / (n² Γ(1 + 4/n))     (bending about e2)
+//   J  = π a³ b³ / (a² + b²) for n = 2 (exact); otherwise the Saint-Venant torsion
+//        constant from a finite-difference Prandtl stress-function solve with
+//        Richardson extrapolation (see torsion_constant()).
+//   A_s1 = A_s2 = k A, shear factor k (default 1).
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace bc {
+
+/// Value and derivatives of a scalar function of θ.
+struct ThetaDerivatives {
+  double value = 0.0;
+  double d1 = 0.0;
+  double d2 = 0.0;
+  double d3 = 0.0;
+};
+
+/// Point c(θ) of the section boundary and its θ-derivatives, in the section frame.
+struct SectionPoint {
+  Eigen::Vector3d c;    ///< c(θ)
+  Eigen::Vector3d c1;   ///< c'(θ)
+  Eigen::Vector3d c2;   ///< c''(θ)
+  Eigen::Vector3d c3;   ///< c'''(θ)
+};
+
+class SuperellipseSection {
+ public:
+  /// @param a  semi-axis along local e1 [m], > 0
+  /// @param b  semi-axis along local e2 [m], > 0
+  /// @param n  exponent, ≥ 2 (2: ellipse; large: near-rectangle)
+  /// @param shear_factor  k in A_s = k A, > 0
+  /// Throws std::invalid_argument on values outside these ranges.
+  SuperellipseSection(double a, double b, double n, double shear_factor = 1.0);
+
+  double a() const { return a_; }
+  double b() const { return b_; }
+  double n() const { return n_; }
+  double shear_factor() const { return shear_factor_; }
+
+  /// ρ(θ) and its first three derivatives.
+  ThetaDerivatives rho(double theta) const;
+  /// c(θ) and its first three derivatives.
+  SectionPoint point(double theta) const;
+
+  double area() const { return area_; }
+  double inertia_1() const { return inertia_1_; }   ///< I1 = ∫ y² dA
+  double inertia_2() const { return inertia_2_; }   ///< I2 = ∫ x² dA
+  double torsion_constant() const { return torsion_; }
+  double shear_area() const { return shear_factor_ * area_; }
+  /// Radius of the circle with the same area (used by circular-only formulations).
+  double equivalent_radius() const;
+  /// Largest distance of the boundary from the centre (bounding radius).
+  double bounding_radius() const;
+
+ private:
+  double a_, b_, n_, shear_factor_;
+  double area_ = 0.0, inertia_1_ = 0.0, inertia_2_ = 0.0, torsion_ = 0.0;
+};
+
+/// Saint-Venant torsion constant of the superellipse by a finite-difference solve of
+/// the Prandtl stress function (∇²φ = −2 in the section, φ = 0 on the boundary,
+/// J = 2∫φ dA) on a quarter grid, Richardson-extrapolated over two grids.
+double superellipse_torsion_constant_numeric(double a, double b, double n);
+
+}  // namespace bc

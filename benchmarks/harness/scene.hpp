@@ -1,0 +1,47 @@
+// A benchmark scene: the beam model, contact settings and output options read
+// from a TOML file (benchmarks/scenes/**.toml; format in benchmarks/scenes/README.md).
+// Bad input throws SceneError naming the file, the key and what was expected,
+// before anything is solved or written.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "beams/model.hpp"
+#include "formulations/contact_formulation.hpp"
+
+namespace bc {
+
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(const std::string& file, const std::string& key, const std::string& message);
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_, key_;
+};
+
+struct OutputSettings {
+  bool vtk = true;
+  int vtk_every = 1;              ///< write every k-th converged sub-step
+  int surface_points_theta = 24;  ///< tessellation of the section
+  int surface_points_zeta = 4;    ///< per element
+};
+
+struct Scene {
+  std::string name;
+  std::string description;
+  std::filesystem::path source;
+  Model model;
+  ContactSettings contact;
+  OutputSettings output;
+};
+
+/// Read and validate a scene file.
+Scene read_scene(const std::filesystem::path& file);
+/// Read and validate a scene given as TOML text (`file` is only used in messages).
+Scene parse_scene(const std::string& toml_text, const std::string& file);
+
+}  // namespace bc

@@ -1,0 +1,76 @@
+// The one interface through which every beam-to-beam contact formulation
+// (msms, point_to_point, line_to_line, node_to_surface) enters the solver, and
+// the per-contact report each of them produces (design.md, formulation.md §6).
+//
+// A formulation receives candidate element pairs from the broad phase, owns the
+// per-pair history (last converged convective coordinates, active flag), and
+// adds residual and tangent blocks of its active pairs. History is committed
+// with a converged sub-step and rolled back on bisection.
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "beams/force_contribution.hpp"
+#include "beams/model.hpp"
+
+namespace bc {
+
+/// Outcome of one local (closest-point) problem. Every outcome is reported.
+enum class LocalStatus {
+  converged,         ///< a proper contact point
+  outside_element,   ///< ζ outside [−1, 1]: belongs to a neighbouring pair
+  intersection_root, ///< g = 0 spurious root on an intersection curve
+  near_parallel,     ///< H singular or near-singular: the point is not unique
+  not_converged,     ///< iteration cap reached or non-finite values
+  normals_not_opposed,  ///< n_A · n_B ≥ 0 at the solution: not a contact configuration
+};
+inline constexpr int kLocalStatusCount = 6;
+std::string_view to_string(LocalStatus status);
+
+/// One active contact point at a converged sub-step (force on beam A, global).
+struct ContactReport {
+  int beam_a = -1, element_a = -1, beam_b = -1, element_b = -1;  ///< element index within its beam
+  double zeta_a = 0.0, theta_a = 0.0, zeta_b = 0.0, theta_b = 0.0;
+  double gap = 0.0;  ///< signed, negative in penetration [m]
+  Vec3 point_a = Vec3::Zero(), point_b = Vec3::Zero();
+  Vec3 force_on_a = Vec3::Zero();  ///< [N]
+  LocalStatus status = LocalStatus::converged;
+  int local_iterations = 0;
+};
+
+/// Contact parameters read from a scene's [contact] table.
+struct ContactSettings {
+  std::string formulation = "none";  ///< none | msms | point_to_point | line_to_line | node_to_surface
+  double penalty = 0.0;              ///< ε [N/m] (line_to_line: [N/m²] per unit length)
+  double margin = -1.0;              ///< broad-phase inflation [m]; < 0: automatic
+  double local_tolerance = 1e-12;    ///< on the local residual, relative to section size
+  int local_max_iterations = 50;
+  int line_to_line_gauss_points = 5;      ///< per slave element
+  int node_to_surface_points_zeta = 8;    ///< slave points along each element
+  int node_to_surface_points_theta = 16;  ///< slave points around the section
+};
+
+/// Counters of a formulation over a run.
+struct ContactStatistics {
+  std::array<long, kLocalStatusCount> status_counts{};
+  int active_contacts_max = 0;
+  int local_iterations_max = 0;
+  double max_penetration = 0.0;  ///< ≥ 0 [m]
+  double broad_phase_time_s = 0.0;
+  double contact_time_s = 0.0;
+};
+
+class ContactFormulation : public ForceContribution {
+ public:
+  /// Contacts of the last committed sub-step.
+  virtual std::vector<ContactReport> reports() const = 0;
+  virtual ContactStatistics statistics() const = 0;
+  virtual std::string_view name() const = 0;
+};
+
+}  // namespace bc
