@@ -1,0 +1,400 @@
+#include "beams/static_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "beams/beam_element.hpp"
+#include "beams/linear_solver.hpp"
+
+namespace bc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+template <int NumNodes>
+void assemble_element(const Model& model, const ModelState& state, int element_index,
+                      SystemAssembly& assembly) {
+  const Element& element = model.elements[element_index];
+  std::array<Vec3, NumNodes> positions;
+  std::array<Vec3, NumNodes> alphas;
+  std::array<int, kDofsPerNode * NumNodes> dofs;
+  for (int i = 0; i < NumNodes; ++i) {
+    const int node = element.nodes[i];
+    positions[i] = state.position(node);
+    alphas[i] = state.rodrigues_increment(node);
+    for (int k = 0; k < kDofsPerNode; ++k) dofs[kDofsPerNode * i + k] = kDofsPerNode * node + k;
+  }
+  const SectionStiffness stiffness =
+      SectionStiffness::from(model.section_of(element), model.material_of(element));
+  BeamElementResult<NumNodes> result;
+  beam_element_forces<NumNodes>(state.elements[element_index], stiffness, positions, alphas,
+                                assembly.with_tangent(), result);
+  if (assembly.with_tangent()) {
+    assembly.add(dofs, result.residual, result.tangent);
+  } else {
+    assembly.add_residual(dofs, result.residual);
+  }
+}
+
+}  // namespace
+
+void assemble_beams(const Model& model, const ModelState& state, SystemAssembly& assembly) {
+  for (std::size_t e = 0; e < model.elements.size(); ++e) {
+    if (model.elements[e].type == ElementType::linear) {
+      assemble_element<2>(model, state, static_cast<int>(e), assembly);
+    } else {
+      assemble_element<3>(model, state, static_cast<int>(e), assembly);
+    }
+  }
+}
+
+namespace {
+
+// Nodal loads at a time: forces of fixed global direction and moments of fixed
+// global axis, accumulated over the load steps (each ramped linearly).
+struct NodalLoads {
+  std::vector<Vec3> force, moment;
+  bool any = false;
+};
+
+NodalLoads loads_at(const Model& model, double time) {
+  NodalLoads loads;
+  loads.force.assign(model.nodes.size(), Vec3::Zero());
+  loads.moment.assign(model.nodes.size(), Vec3::Zero());
+  double step_start = 0.0;
+  for (const LoadStep& step : model.steps) {
+    const double fraction =
+        std::clamp((time - step_start) / (step.end_time - step_start), 0.0, 1.0);
+    for (const NodalLoad& load : step.loads) {
+      loads.force[load.node] += fraction * load.force;
+      loads.moment[load.node] += fraction * load.moment;
+      loads.any = true;
+    }
+    step_start = step.end_time;
+  }
+  return loads;
+}
+
+// External loads enter the residual with a minus sign. A moment M of fixed axis
+// does virtual work M·Ξ(α)δα, so its generalized force is Ξ(α)ᵀM, with load
+// stiffness ∂(ΞᵀM)/∂α = (M + ½ M×α)∇hᵀ + ½ h skew(M). The skew part is the
+// non-conservative share of a fixed-axis moment in 3-D; the symmetric solver
+// keeps the symmetric part only (exact for plane rotations about M's axis).
+void assemble_loads(const NodalLoads& loads, const ModelState& state, SystemAssembly& assembly) {
+  if (!loads.any) return;
+  for (std::size_t node = 0; node < loads.force.size(); ++node) {
+    const int base = kDofsPerNode * static_cast<int>(node);
+    if (!loads.force[node].isZero(0.0)) {
+      assembly.residual().segment<3>(base) -= loads.force[node];
+    }
+    const Vec3& moment = loads.moment[node];
+    if (moment.isZero(0.0)) continue;
+    const Vec3 alpha = state.rodrigues_increment(static_cast<int>(node));
+    const double h = rodrigues_h(alpha);
+    const Vec3 generalized = h * (moment + 0.5 * moment.cross(alpha));
+    const std::array<int, 3> dofs{base + 3, base + 4, base + 5};
+    const Vec3 grad_h = -0.5 * h * h * alpha;
+    const Mat3 derivative = generalized / h * grad_h.transpose();
+    const Mat3 stiffness = -0.5 * (derivative + derivative.transpose());
+    assembly.add(dofs, -generalized, stiffness);
+  }
+}
+
+// DOF constraints and prescribed increments of one load step.
+struct StepConstraints {
+  std::vector<char> constrained;  // per global DOF
+  std::vector<int> free_index;    // global DOF → reduced index, −1 if constrained
+  int free_count = 0;
+};
+
+StepConstraints constraints_of(const Model& model, const LoadStep& step) {
+  StepConstraints c;
+  c.constrained.assign(model.dof_count(), 0);
+  for (const Support& support : model.supports) {
+    for (int k = 0; k < kDofsPerNode; ++k) {
+      if (support.dofs[k]) c.constrained[kDofsPerNode * support.node + k] = 1;
+    }
+  }
+  for (const PrescribedMotion& motion : step.motions) {
+    for (int k = 0; k < kDofsPerNode; ++k) {
+      if (motion.dofs[k]) c.constrained[kDofsPerNode * motion.node + k] = 1;
+    }
+  }
+  c.free_index.assign(model.dof_count(), -1);
+  for (int dof = 0; dof < model.dof_count(); ++dof) {
+    if (!c.constrained[dof]) c.free_index[dof] = c.free_count++;
+  }
+  return c;
+}
+
+// Sets the prescribed increments of a sub-step covering `fraction` of its load step.
+// Returns the largest prescribed rotation angle of one node in the sub-step.
+double apply_prescribed(const LoadStep& step, double fraction, ModelState& state) {
+  double largest_angle = 0.0;
+  for (const PrescribedMotion& motion : step.motions) {
+    const int base = kDofsPerNode * motion.node;
+    for (int k = 0; k < 3; ++k) {
+      if (motion.dofs[k]) state.increment[base + k] = fraction * motion.displacement[k];
+    }
+    if (motion.dofs[3] || motion.dofs[4] || motion.dofs[5]) {
+      const Vec3 rotation = fraction * motion.rotation_vector;
+      largest_angle = std::max(largest_angle, rotation.norm());
+      state.increment.segment<3>(base + 3) = rodrigues_from_matrix(rotation_from_vector(rotation));
+    }
+  }
+  return largest_angle;
+}
+
+double model_size(const Model& model) {
+  if (model.nodes.empty()) return 1.0;
+  Vec3 lo = model.nodes.front().reference_position, hi = lo;
+  for (const Node& node : model.nodes) {
+    lo = lo.cwiseMin(node.reference_position);
+    hi = hi.cwiseMax(node.reference_position);
+  }
+  return std::max(1.0, (hi - lo).maxCoeff());
+}
+
+struct AttemptOutcome {
+  bool converged = false;
+  int iterations = 0;
+  std::string failure;
+};
+
+class Solver {
+ public:
+  Solver(const Model& model, ModelState& state, ForceContribution* contact,
+         const SolveObserver& observer)
+      : model_(model), state_(state), contact_(contact), observer_(observer),
+        assembly_(model.dof_count()), size_(model_size(model)) {}
+
+  SolveResult run() {
+    double step_start = 0.0;
+    for (const LoadStep& step : model_.steps) {
+      if (!run_step(step, step_start)) {
+        result_.converged = false;
+        return result_;
+      }
+      step_start = step.end_time;
+    }
+    result_.converged = true;
+    return result_;
+  }
+
+ private:
+  bool run_step(const LoadStep& step, double step_start) {
+    const StepConstraints constraints = constraints_of(model_, step);
+    const double span = step.end_time - step_start;
+    const double nominal = span / step.substeps;
+    double dt = nominal;
+    int level = 0;
+    int pending_bisections = 0;
+    double time = step_start;
+    while (step.end_time - time > 1e-12 * span) {
+      double dt_try = std::min(dt, step.end_time - time);
+      if (step.end_time - (time + dt_try) < 1e-9 * span) dt_try = step.end_time - time;
+      const double new_time = time + dt_try;
+      if (observer_.on_attempt) observer_.on_attempt(result_.substeps, new_time, step.name);
+      const AttemptOutcome outcome = attempt(step, constraints, dt_try / span, new_time);
+      result_.newton_iterations += outcome.iterations;
+      if (outcome.converged) {
+        finish_substep(constraints, new_time, outcome.iterations, pending_bisections);
+        pending_bisections = 0;
+        time = new_time;
+        if (step.adaptive && level > 0 && outcome.iterations <= model_.solver.easy_iterations) {
+          --level;
+          dt *= 2.0;
+        }
+        continue;
+      }
+      if (contact_) contact_->rollback();
+      state_.increment.setZero();
+      if (!step.adaptive || level >= step.max_bisections) {
+        std::ostringstream message;
+        message << "step '" << step.name << "': sub-step from t = " << time << " to t = " << new_time
+                << " failed (" << outcome.failure << ")";
+        if (step.adaptive) message << " after " << level << " bisections";
+        else message << "; the step is not adaptive, so it was not bisected";
+        result_.failure = message.str();
+        return false;
+      }
+      ++level;
+      ++pending_bisections;
+      ++result_.bisections;
+      dt *= 0.5;
+    }
+    return true;
+  }
+
+  void assemble(const NodalLoads& loads, bool& contact_ok) {
+    const auto start = Clock::now();
+    assembly_.clear(true);
+    assemble_beams(model_, state_, assembly_);
+    assemble_loads(loads, state_, assembly_);
+    result_.assembly_time_s += seconds_since(start);
+    contact_ok = true;
+    if (contact_) {
+      const auto contact_start = Clock::now();
+      contact_ok = contact_->assemble(model_, state_, assembly_);
+      result_.contact_time_s += seconds_since(contact_start);
+    }
+  }
+
+  AttemptOutcome attempt(const LoadStep& step, const StepConstraints& constraints, double fraction,
+                         double time) {
+    AttemptOutcome outcome;
+    state_.increment.setZero();
+    const double prescribed_angle = apply_prescribed(step, fraction, state_);
+    if (prescribed_angle >= 0.9 * std::numbers::pi) {
+      outcome.failure = "prescribed rotation of one sub-step reaches 0.9 pi";
+      return outcome;
+    }
+    const NodalLoads loads = loads_at(model_, time);
+    if (contact_) {
+      const auto contact_start = Clock::now();
+      contact_->begin_substep(model_, state_);
+      result_.contact_time_s += seconds_since(contact_start);
+    }
+    const SolverSettings& settings = model_.solver;
+    const int substep = result_.substeps + 1;
+    double d_error = 0.0;
+    for (int iteration = 0;; ++iteration) {
+      bool contact_ok = true;
+      assemble(loads, contact_ok);
+      if (!contact_ok) {
+        outcome.failure = "a contact evaluation failed";
+        return outcome;
+      }
+      const Eigen::VectorXd& residual = assembly_.residual();
+      if (!residual.allFinite()) {
+        outcome.failure = "non-finite residual";
+        return outcome;
+      }
+      double l_error = 0.0;
+      for (int dof = 0; dof < model_.dof_count(); ++dof) {
+        if (!constraints.constrained[dof]) l_error = std::max(l_error, std::abs(residual[dof]));
+      }
+      const double force_scale = residual.lpNorm<Eigen::Infinity>();
+      const double tolerance =
+          std::max(settings.residual_tolerance, settings.relative_tolerance * force_scale);
+      if (iteration > 0 && observer_.on_iteration) {
+        observer_.on_iteration(NewtonRecord{substep, time, iteration, l_error, d_error});
+      }
+      const bool small_increment = d_error <= settings.increment_tolerance * size_;
+      if (l_error <= tolerance && (iteration == 0 || small_increment || l_error <= 1e-3 * tolerance)) {
+        outcome.converged = true;
+        return outcome;
+      }
+      if (iteration >= settings.max_iterations) {
+        std::ostringstream message;
+        message << "no convergence in " << settings.max_iterations << " iterations (L-error "
+                << l_error << ", D-error " << d_error << ")";
+        outcome.failure = message.str();
+        return outcome;
+      }
+      Eigen::VectorXd delta;
+      if (!solve_increment(constraints, delta)) {
+        outcome.failure = "singular tangent";
+        return outcome;
+      }
+      outcome.iterations = iteration + 1;
+      d_error = delta.lpNorm<Eigen::Infinity>();
+      for (int dof = 0; dof < model_.dof_count(); ++dof) {
+        const int reduced = constraints.free_index[dof];
+        if (reduced >= 0) state_.increment[dof] += delta[reduced];
+      }
+      if (!rotations_within_step_limit()) {
+        outcome.failure = "a nodal rotation increment reached 0.9 pi";
+        return outcome;
+      }
+    }
+  }
+
+  bool rotations_within_step_limit() const {
+    const double limit = 2.0 * std::tan(0.45 * std::numbers::pi);
+    for (std::size_t node = 0; node < model_.nodes.size(); ++node) {
+      if (state_.rodrigues_increment(static_cast<int>(node)).norm() > limit) return false;
+    }
+    return true;
+  }
+
+  bool solve_increment(const StepConstraints& constraints, Eigen::VectorXd& delta) {
+    const auto start = Clock::now();
+    reduced_triplets_.clear();
+    reduced_triplets_.reserve(assembly_.triplets().size());
+    for (const auto& t : assembly_.triplets()) {
+      const int row = constraints.free_index[t.row()];
+      const int col = constraints.free_index[t.col()];
+      if (row >= 0 && col >= 0) reduced_triplets_.emplace_back(row, col, t.value());
+    }
+    Eigen::SparseMatrix<double> reduced(constraints.free_count, constraints.free_count);
+    reduced.setFromTriplets(reduced_triplets_.begin(), reduced_triplets_.end());
+    Eigen::VectorXd rhs(constraints.free_count);
+    for (int dof = 0; dof < model_.dof_count(); ++dof) {
+      const int r = constraints.free_index[dof];
+      if (r >= 0) rhs[r] = -assembly_.residual()[dof];
+    }
+    const bool ok = linear_solver_.factorize(reduced) && linear_solver_.solve(rhs, delta);
+    result_.linear_solve_time_s += seconds_since(start);
+    return ok;
+  }
+
+  void finish_substep(const StepConstraints& constraints, double time, int iterations,
+                      int bisections) {
+    std::vector<NodeReaction> reactions(model_.nodes.size());
+    const Eigen::VectorXd& residual = assembly_.residual();
+    for (std::size_t node = 0; node < model_.nodes.size(); ++node) {
+      const int base = kDofsPerNode * static_cast<int>(node);
+      for (int k = 0; k < 3; ++k) {
+        if (constraints.constrained[base + k]) reactions[node].force[k] = residual[base + k];
+      }
+      bool any_rotation = false;
+      Vec3 generalized = Vec3::Zero();
+      for (int k = 0; k < 3; ++k) {
+        if (constraints.constrained[base + 3 + k]) {
+          generalized[k] = residual[base + 3 + k];
+          any_rotation = true;
+        }
+      }
+      if (any_rotation) {
+        const Mat3 xi = rodrigues_xi(state_.rodrigues_increment(static_cast<int>(node)));
+        reactions[node].moment = xi.transpose().lu().solve(generalized);
+      }
+    }
+    if (contact_) contact_->commit(model_, state_);
+    commit_state(model_, state_);
+    ++result_.substeps;
+    result_.final_time = time;
+    if (observer_.on_substep) {
+      observer_.on_substep(SubstepRecord{result_.substeps, time, iterations, true, bisections},
+                           state_, reactions);
+    }
+  }
+
+  const Model& model_;
+  ModelState& state_;
+  ForceContribution* contact_;
+  const SolveObserver& observer_;
+  SystemAssembly assembly_;
+  SymmetricLinearSolver linear_solver_;
+  std::vector<Eigen::Triplet<double>> reduced_triplets_;
+  double size_;
+  SolveResult result_;
+};
+
+}  // namespace
+
+SolveResult solve_static(const Model& model, ModelState& state, ForceContribution* contact,
+                         const SolveObserver& observer) {
+  Solver solver(model, state, contact, observer);
+  return solver.run();
+}
+
+}  // namespace bc

@@ -1,0 +1,85 @@
+#include "benchmarks/harness/run_scene.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include "benchmarks/harness/run_output.hpp"
+#include "formulations/contact_factory.hpp"
+
+namespace bc {
+namespace {
+
+// One progress line on stderr, rewritten in place; silent when stderr is not a terminal.
+class ProgressLine {
+ public:
+  ProgressLine(std::string scene, bool wanted) : scene_(std::move(scene)), enabled_(wanted && isatty(2)) {}
+  ~ProgressLine() {
+    if (enabled_ && written_) std::fputc('\n', stderr);
+  }
+  void show(int converged, double time, const std::string& step, int iterations) {
+    if (!enabled_) return;
+    std::fprintf(stderr, "\r%s: step '%s', sub-step %d, t = %.5g, Newton iterations %d   ",
+                 scene_.c_str(), step.c_str(), converged + 1, time, iterations);
+    std::fflush(stderr);
+    written_ = true;
+  }
+
+ private:
+  std::string scene_;
+  bool enabled_;
+  bool written_ = false;
+};
+
+}  // namespace
+
+void apply_run_options(Scene& scene, const RunOptions& options) {
+  if (options.formulation) scene.contact.formulation = *options.formulation;
+  if (options.penalty) scene.contact.penalty = *options.penalty;
+  if (options.vtk) scene.output.vtk = *options.vtk;
+  try {
+    make_contact_formulation(scene.model, scene.contact);
+  } catch (const std::invalid_argument& error) {
+    throw SceneError(scene.source.string(), "contact", error.what());
+  }
+}
+
+RunOutcome run_scene(Scene scene, const RunOptions& options) {
+  apply_run_options(scene, options);
+  std::unique_ptr<ContactFormulation> contact = make_contact_formulation(scene.model, scene.contact);
+
+  RunOutcome outcome;
+  outcome.formulation = scene.contact.formulation;
+  outcome.has_contact = contact != nullptr;
+  outcome.output_dir = options.output_dir;
+
+  RunRecorder recorder(scene, options.output_dir, scene.contact.formulation);
+  ProgressLine progress(scene.name, options.progress);
+  int total_iterations = 0;
+  SolveObserver observer;
+  observer.on_iteration = [&](const NewtonRecord& record) {
+    recorder.record_iteration(record);
+    ++total_iterations;
+  };
+  observer.on_attempt = [&](int converged, double time, const std::string& step) {
+    progress.show(converged, time, step, total_iterations);
+  };
+  observer.on_substep = [&](const SubstepRecord& record, const ModelState& state,
+                            const std::vector<NodeReaction>& reactions) {
+    recorder.record_substep(record, state, reactions,
+                            contact ? contact->reports() : std::vector<ContactReport>{});
+  };
+
+  ModelState state = initial_state(scene.model);
+  const auto start = std::chrono::steady_clock::now();
+  outcome.solve = solve_static(scene.model, state, contact.get(), observer);
+  outcome.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (contact) outcome.contact = contact->statistics();
+  recorder.finish(outcome.solve, contact ? &outcome.contact : nullptr, outcome.wall_time_s);
+  return outcome;
+}
+
+}  // namespace bc

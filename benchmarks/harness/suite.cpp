@@ -1,0 +1,144 @@
+#include "benchmarks/harness/suite.hpp"
+
+#include <sys/utsname.h>
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "benchmarks/harness/run_scene.hpp"
+#include "benchmarks/harness/scene.hpp"
+
+namespace bc {
+namespace {
+
+const std::map<std::string, std::vector<SuiteEntry>>& suites() {
+  static const std::map<std::string, std::vector<SuiteEntry>> table{
+      {"validation",
+       {{"validation/cantilever_tip_load.toml", ""},
+        {"validation/cantilever_tip_load_linear.toml", ""},
+        {"validation/roll_up_circle.toml", ""},
+        {"validation/bathe_bolourchi.toml", ""}}},
+      {"paper",
+       {{"paper/cantilever_case1.toml", ""},
+        {"paper/cantilever_case2.toml", ""},
+        {"paper/cantilever_case3.toml", ""},
+        {"paper/cantilever_case4.toml", ""},
+        {"paper/fibres_twisting.toml", ""}}},
+  };
+  return table;
+}
+
+std::string machine_description() {
+  utsname names{};
+  uname(&names);
+  std::string cpu = "unknown CPU";
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  std::ostringstream text;
+  text << cpu << ", " << names.sysname << " " << names.release << " " << names.machine;
+  return text.str();
+}
+
+// Writes `content` to `path` through a temporary file and a rename.
+void write_atomically(const std::filesystem::path& path, const std::string& content) {
+  std::filesystem::create_directories(path.parent_path());
+  const std::filesystem::path temporary = path.string() + ".tmp";
+  {
+    std::ofstream out(temporary);
+    out << content;
+    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+}  // namespace
+
+std::string suite_names() {
+  std::string names = "default";
+  for (const auto& [name, entries] : suites()) names += ", " + name;
+  return names;
+}
+
+std::vector<SuiteEntry> suite_entries(const std::string& name) {
+  if (name == "default") {
+    std::vector<SuiteEntry> entries = suites().at("validation");
+    const auto& paper = suites().at("paper");
+    entries.insert(entries.end(), paper.begin(), paper.end());
+    return entries;
+  }
+  const auto found = suites().find(name);
+  if (found == suites().end()) {
+    throw std::invalid_argument("unknown suite '" + name + "' (expected one of " + suite_names() + ")");
+  }
+  return found->second;
+}
+
+bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
+               const std::filesystem::path& results_dir, const std::filesystem::path& runs_dir) {
+  const std::vector<SuiteEntry> entries = suite_entries(name);
+  // Validate every scene before solving any.
+  std::vector<Scene> scenes;
+  for (const SuiteEntry& entry : entries) {
+    scenes.push_back(read_scene(source_dir / "benchmarks" / "scenes" / entry.scene));
+    RunOptions options;
+    if (!entry.formulation.empty()) options.formulation = entry.formulation;
+    apply_run_options(scenes.back(), options);
+  }
+  nlohmann::json rows = nlohmann::json::array();
+  std::ostringstream table;
+  table << "| scene | formulation | converged | sub-steps | Newton iterations | bisections | "
+           "max penetration [m] | wall time [s] |\n|---|---|---|---|---|---|---|---|\n";
+  std::ostringstream csv;
+  csv << "scene,formulation,converged,substeps,newton_iterations,bisections,max_penetration,wall_time_s\n";
+  bool all_converged = true;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    Scene& scene = scenes[i];
+    const std::string label = scene.name + (entries[i].formulation.empty() ? "" : "_" + entries[i].formulation);
+    std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, entries.size(), label.c_str());
+    RunOptions options;
+    options.output_dir = runs_dir / name / label;
+    if (!entries[i].formulation.empty()) options.formulation = entries[i].formulation;
+    const RunOutcome outcome = run_scene(scene, options);
+    all_converged = all_converged && outcome.solve.converged;
+    const double penetration = outcome.has_contact ? outcome.contact.max_penetration : 0.0;
+    char line[512];
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %d | %d | %s | %.3f |\n", scene.name.c_str(),
+                  outcome.formulation.c_str(), outcome.solve.converged ? "yes" : "**no**",
+                  outcome.solve.substeps, outcome.solve.newton_iterations, outcome.solve.bisections,
+                  outcome.has_contact ? std::to_string(penetration).c_str() : "–", outcome.wall_time_s);
+    table << line;
+    csv << scene.name << ',' << outcome.formulation << ',' << (outcome.solve.converged ? 1 : 0) << ','
+        << outcome.solve.substeps << ',' << outcome.solve.newton_iterations << ',' << outcome.solve.bisections
+        << ',' << penetration << ',' << outcome.wall_time_s << '\n';
+    rows.push_back({{"scene", scene.name},
+                    {"formulation", outcome.formulation},
+                    {"converged", outcome.solve.converged},
+                    {"substeps", outcome.solve.substeps},
+                    {"newton_iterations", outcome.solve.newton_iterations},
+                    {"bisections", outcome.solve.bisections},
+                    {"max_penetration", penetration},
+                    {"wall_time_s", outcome.wall_time_s},
+                    {"failure", outcome.solve.failure}});
+  }
+  std::ostringstream readme;
+  readme << "# Suite `" << name << "`\n\n"
+         << "Generated by `build/bin/beamcontact suite " << name << " --results results --runs runs` "
+         << "(Release build) on " << machine_description() << ". Do not edit by hand.\n\n"
+         << table.str();
+  const std::filesystem::path folder = results_dir / name;
+  write_atomically(folder / "README.md", readme.str());
+  write_atomically(folder / "summary.csv", csv.str());
+  write_atomically(folder / "summary.json", nlohmann::json{{"suite", name}, {"machine", machine_description()}, {"runs", rows}}.dump(2) + "\n");
+  return all_converged;
+}
+
+}  // namespace bc

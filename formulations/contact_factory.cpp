@@ -1,0 +1,32 @@
+#include "formulations/contact_factory.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace bc {
+
+const std::vector<std::string>& known_formulations() {
+  static const std::vector<std::string> names{"none", "msms", "point_to_point", "line_to_line",
+                                              "node_to_surface"};
+  return names;
+}
+
+std::unique_ptr<ContactFormulation> make_contact_formulation(const Model& model,
+                                                             const ContactSettings& settings) {
+  const auto& names = known_formulations();
+  if (std::find(names.begin(), names.end(), settings.formulation) == names.end()) {
+    throw std::invalid_argument("unknown contact formulation '" + settings.formulation +
+                                "' (expected one of none, msms, point_to_point, line_to_line, "
+                                "node_to_surface)");
+  }
+  if (settings.formulation == "none") return nullptr;
+  if (!(settings.penalty > 0.0)) {
+    throw std::invalid_argument("contact penalty must be > 0 for formulation '" +
+                                settings.formulation + "'");
+  }
+  (void)model;
+  throw std::invalid_argument("contact formulation '" + settings.formulation +
+                              "' is not available in this build yet");
+}
+
+}  // namespace bc

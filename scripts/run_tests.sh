@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Command (2) of the README: install what is missing, build in Release, run every test.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/install_dependencies.sh"
+"$root/scripts/build.sh"
+cd "${BUILD_DIR:-$root/build}"
+ctest --output-on-failure -j "${JOBS:-$(nproc)}"
