@@ -152,6 +152,19 @@ double apply_prescribed(const LoadStep& step, double fraction, ModelState& state
   return largest_angle;
 }
 
+// Round-off level of the residual: element forces are differences of terms of
+// size E A × strain, so a residual below ~1e-13 E A cannot be reduced further.
+double roundoff_force(const Model& model) {
+  double stiffness = 0.0;
+  for (const Beam& beam : model.beams) {
+    const SuperellipseSection& section = model.sections[beam.section].section;
+    const Material& material = model.materials[beam.material];
+    stiffness = std::max({stiffness, material.youngs_modulus * section.area(),
+                          material.shear_modulus() * section.shear_area()});
+  }
+  return 1e-13 * stiffness;
+}
+
 double model_size(const Model& model) {
   if (model.nodes.empty()) return 1.0;
   Vec3 lo = model.nodes.front().reference_position, hi = lo;
@@ -173,7 +186,7 @@ class Solver {
   Solver(const Model& model, ModelState& state, ForceContribution* contact,
          const SolveObserver& observer)
       : model_(model), state_(state), contact_(contact), observer_(observer),
-        assembly_(model.dof_count()), size_(model_size(model)) {}
+        assembly_(model.dof_count()), size_(model_size(model)), roundoff_(roundoff_force(model)) {}
 
   SolveResult run() {
     double step_start = 0.0;
@@ -282,8 +295,8 @@ class Solver {
         if (!constraints.constrained[dof]) l_error = std::max(l_error, std::abs(residual[dof]));
       }
       const double force_scale = residual.lpNorm<Eigen::Infinity>();
-      const double tolerance =
-          std::max(settings.residual_tolerance, settings.relative_tolerance * force_scale);
+      const double tolerance = std::max({settings.residual_tolerance,
+                                         settings.relative_tolerance * force_scale, roundoff_});
       if (iteration > 0 && observer_.on_iteration) {
         observer_.on_iteration(NewtonRecord{substep, time, iteration, l_error, d_error});
       }
@@ -386,6 +399,7 @@ class Solver {
   SymmetricLinearSolver linear_solver_;
   std::vector<Eigen::Triplet<double>> reduced_triplets_;
   double size_;
+  double roundoff_;
   SolveResult result_;
 };
 

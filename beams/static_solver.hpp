@@ -5,9 +5,10 @@
 // Convergence per iteration, as in the paper's appendix:
 //   L-error = max-norm of the residual on the free DOFs [N, N m]
 //   D-error = max-norm of the DOF increment of the iteration [m, rad]
-// A sub-step converges when L-error ≤ max(residual_tolerance, relative_tolerance ·
-// force scale) and D-error ≤ increment_tolerance, or when L-error falls below the
-// tolerance after at least one iteration. A sub-step fails on NaN/Inf, on the
+// A sub-step converges when L-error ≤ tol and D-error ≤ increment_tolerance ·
+// model size, or when L-error ≤ 1e-3 tol, where tol = max(residual_tolerance,
+// relative_tolerance · largest residual entry including reactions, 1e-13 · largest
+// section stiffness E A or G A_s: the round-off level of the element forces). A sub-step fails on NaN/Inf, on the
 // iteration cap, on a failed force contribution or on a singular tangent.
 #pragma once
 

@@ -1,0 +1,581 @@
+#include "benchmarks/harness/run_output.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+namespace bc {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kCsvDigits = 15;
+constexpr int kVtuDigits = 10;
+
+constexpr int kVtkVertex = 1;
+constexpr int kVtkPolyLine = 4;
+constexpr int kVtkQuad = 9;
+
+constexpr int kKindSurface = 0;
+constexpr int kKindCenterline = 1;
+constexpr int kKindContact = 2;
+
+void append_number(std::string& out, double value, int digits) {
+  char buffer[40];
+  const int length = std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  out.append(buffer, static_cast<std::size_t>(length));
+}
+
+void append_vector(std::string& out, const Vec3& v, int digits) {
+  append_number(out, v.x(), digits);
+  out += ' ';
+  append_number(out, v.y(), digits);
+  out += ' ';
+  append_number(out, v.z(), digits);
+  out += '\n';
+}
+
+/// Number of non-finite entries of a matrix or vector.
+template <typename Derived>
+long count_nonfinite(const Eigen::MatrixBase<Derived>& m) {
+  long count = 0;
+  for (Eigen::Index i = 0; i < m.size(); ++i) count += std::isfinite(m.derived().data()[i]) ? 0 : 1;
+  return count;
+}
+
+/// A CSV field holding text, quoted (RFC 4180) when it contains a separator or quote.
+std::string csv_text(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char ch : text) {
+    if (ch == '"') quoted += '"';
+    quoted += ch;
+  }
+  quoted += '"';
+  return quoted;
+}
+
+/// One CSV row being built; remembers how many non-finite numbers were offered.
+class CsvRow {
+ public:
+  CsvRow& number(double value) {
+    separate();
+    if (std::isfinite(value)) {
+      append_number(text_, value, kCsvDigits);
+    } else {
+      ++nonfinite_;
+    }
+    return *this;
+  }
+  CsvRow& vector(const Vec3& v) { return number(v.x()).number(v.y()).number(v.z()); }
+  CsvRow& integer(long value) {
+    separate();
+    text_ += std::to_string(value);
+    return *this;
+  }
+  CsvRow& text(const std::string& value) {
+    separate();
+    text_ += csv_text(value);
+    return *this;
+  }
+  long nonfinite() const { return nonfinite_; }
+  const std::string& str() const { return text_; }
+
+ private:
+  void separate() {
+    if (!first_) text_ += ',';
+    first_ = false;
+  }
+  std::string text_;
+  long nonfinite_ = 0;
+  bool first_ = true;
+};
+
+/// Write `content` to `path` through "<path>.tmp" and a rename, so that `path` is
+/// either absent, the old file, or the complete new one.
+void write_atomically(const fs::path& path, const std::string& content) {
+  fs::path temporary = path;
+  temporary += ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot open " + temporary.string() + " for writing");
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(temporary, ignored);
+      throw std::runtime_error("failed writing " + temporary.string());
+    }
+  }
+  std::error_code error;
+  fs::rename(temporary, path, error);
+  if (error) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw std::runtime_error("cannot rename " + temporary.string() + " to " + path.string() + ": " +
+                             error.message());
+  }
+}
+
+std::string join_csv(const std::string& header, const std::vector<std::string>& rows) {
+  std::size_t size = header.size() + 1;
+  for (const std::string& row : rows) size += row.size() + 1;
+  std::string out;
+  out.reserve(size);
+  out += header;
+  out += '\n';
+  for (const std::string& row : rows) {
+    out += row;
+    out += '\n';
+  }
+  return out;
+}
+
+/// Surface points Γ(ζ_j, θ_i) of every element in VTU order (formulation.md §3):
+/// x(ζ) = N1 x_A + N2 x_B, Q(ζ) = N1 Q_A + N2 Q_B, Γ = x(ζ) + Q(ζ) c(θ).
+std::vector<Vec3> surface_points(const Model& model, const OutputSettings& output,
+                                 const std::vector<Vec3>& positions,
+                                 const std::vector<Mat3>& rotations) {
+  const int stations = output.surface_points_zeta + 1;
+  const int around = output.surface_points_theta;
+  std::vector<Vec3> section_boundary;
+  std::vector<Vec3> points;
+  points.reserve(model.elements.size() * static_cast<std::size_t>(stations * around));
+  for (const Element& element : model.elements) {
+    const SuperellipseSection& section = model.section_of(element);
+    section_boundary.clear();
+    for (int i = 0; i < around; ++i) {
+      const double theta = 2.0 * std::numbers::pi * i / around;
+      section_boundary.push_back(section.point(theta).c);
+    }
+    const int node_a = element.nodes[0];
+    const int node_b = element.nodes[1];
+    for (int j = 0; j < stations; ++j) {
+      const double zeta = -1.0 + 2.0 * j / output.surface_points_zeta;
+      const double n1 = 0.5 * (1.0 - zeta);
+      const double n2 = 0.5 * (1.0 + zeta);
+      const Vec3 x = n1 * positions[node_a] + n2 * positions[node_b];
+      const Mat3 q = n1 * rotations[node_a] + n2 * rotations[node_b];
+      for (const Vec3& c : section_boundary) points.push_back(x + q * c);
+    }
+  }
+  return points;
+}
+
+std::string step_file_name(int substep) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "step_%05d.vtu", substep);
+  return buffer;
+}
+
+void check_node_index(int node, int node_total, const std::string& what) {
+  if (node < 0 || node >= node_total) {
+    throw std::invalid_argument(what + " refers to node " + std::to_string(node) +
+                                ", outside the model's " + std::to_string(node_total) + " nodes");
+  }
+}
+
+}  // namespace
+
+RunRecorder::RunRecorder(const Scene& scene, std::filesystem::path output_dir,
+                         std::string formulation)
+    : scene_(scene), output_dir_(std::move(output_dir)) {
+  if (formulation != "none") formulation_ = std::move(formulation);
+  const OutputSettings& output = scene_.output;
+  if (output.vtk_every < 1) {
+    throw std::invalid_argument("output.vtk_every must be ≥ 1, got " +
+                                std::to_string(output.vtk_every));
+  }
+  if (output.surface_points_zeta < 1) {
+    throw std::invalid_argument("output.surface_points_zeta must be ≥ 1, got " +
+                                std::to_string(output.surface_points_zeta));
+  }
+  if (output.surface_points_theta < 3) {
+    throw std::invalid_argument("output.surface_points_theta must be ≥ 3, got " +
+                                std::to_string(output.surface_points_theta));
+  }
+  const Model& model = scene_.model;
+  const int node_total = static_cast<int>(model.nodes.size());
+  for (const Monitor& monitor : model.monitors) {
+    check_node_index(monitor.node, node_total, "monitor '" + monitor.name + "'");
+  }
+  for (const Element& element : model.elements) {
+    check_node_index(element.nodes[0], node_total, "an element");
+    check_node_index(element.nodes[1], node_total, "an element");
+    if (element.beam < 0 || element.beam >= static_cast<int>(model.beams.size())) {
+      throw std::invalid_argument("an element refers to beam " + std::to_string(element.beam));
+    }
+  }
+  for (const Beam& beam : model.beams) {
+    for (int node : beam.nodes) check_node_index(node, node_total, "beam '" + beam.name + "'");
+  }
+
+  fs::create_directories(output_dir_);
+
+  Snapshot reference;
+  reference.substep = 0;
+  reference.time = 0.0;
+  for (const Node& node : model.nodes) {
+    reference.positions.push_back(node.reference_position);
+    reference.rotations.push_back(node.reference_rotation);
+  }
+  reference_surface_ = surface_points(model, output, reference.positions, reference.rotations);
+
+  CsvRow initial_monitors;
+  initial_monitors.number(0.0);
+  for (std::size_t m = 0; m < model.monitors.size(); ++m) {
+    for (int k = 0; k < 12; ++k) initial_monitors.number(0.0);
+  }
+  monitor_rows_.push_back(initial_monitors.str());
+
+  if (output.vtk) {
+    fs::create_directories(output_dir_ / "vtk");
+    write_vtu(reference);
+  }
+}
+
+void RunRecorder::record_iteration(const NewtonRecord& record) {
+  if (finished_) throw std::logic_error("RunRecorder::record_iteration after finish");
+  CsvRow row;
+  row.integer(record.substep)
+      .number(record.time)
+      .integer(record.iteration)
+      .number(record.l_error)
+      .number(record.d_error);
+  if (row.nonfinite() > 0) {
+    nonfinite_dropped_ += row.nonfinite();
+    return;
+  }
+  newton_rows_.push_back(row.str());
+}
+
+void RunRecorder::record_substep(const SubstepRecord& record, const ModelState& committed_state,
+                                 const std::vector<NodeReaction>& reactions,
+                                 const std::vector<ContactReport>& contacts) {
+  if (finished_) throw std::logic_error("RunRecorder::record_substep after finish");
+  const Model& model = scene_.model;
+  const std::size_t node_total = model.nodes.size();
+  if (committed_state.position_converged.size() != node_total ||
+      committed_state.rotation_converged.size() != node_total ||
+      committed_state.rotation_total.size() != node_total) {
+    throw std::invalid_argument("RunRecorder::record_substep: the state does not have " +
+                                std::to_string(node_total) + " nodes");
+  }
+  if (reactions.size() != node_total) {
+    throw std::invalid_argument("RunRecorder::record_substep: " + std::to_string(reactions.size()) +
+                                " reactions for " + std::to_string(node_total) + " nodes");
+  }
+  const int beam_total = static_cast<int>(model.beams.size());
+  for (const ContactReport& contact : contacts) {
+    if (contact.beam_a < 0 || contact.beam_a >= beam_total || contact.beam_b < 0 ||
+        contact.beam_b >= beam_total) {
+      throw std::invalid_argument(
+          "RunRecorder::record_substep: a contact between beams " + std::to_string(contact.beam_a) +
+          " and " + std::to_string(contact.beam_b) + " of " + std::to_string(beam_total));
+    }
+  }
+
+  CsvRow step;
+  step.integer(record.substep)
+      .number(record.time)
+      .integer(record.iterations)
+      .integer(record.converged ? 1 : 0)
+      .integer(record.bisections);
+  if (step.nonfinite() > 0) {
+    nonfinite_dropped_ += step.nonfinite();
+  } else {
+    step_rows_.push_back(step.str());
+  }
+  iterations_per_substep_.push_back(record.iterations);
+
+  CsvRow monitors;
+  monitors.number(record.time);
+  for (const Monitor& monitor : model.monitors) {
+    const int node = monitor.node;
+    monitors.vector(committed_state.position_converged[node] - model.nodes[node].reference_position)
+        .vector(committed_state.rotation_total[node])
+        .vector(reactions[node].force)
+        .vector(reactions[node].moment);
+  }
+  if (monitors.nonfinite() > 0) {
+    nonfinite_dropped_ += monitors.nonfinite();
+  } else {
+    monitor_rows_.push_back(monitors.str());
+  }
+
+  std::vector<ContactReport> finite_contacts;
+  finite_contacts.reserve(contacts.size());
+  for (const ContactReport& contact : contacts) {
+    CsvRow row;
+    row.integer(record.substep)
+        .number(record.time)
+        .text(model.beams[contact.beam_a].name)
+        .integer(contact.element_a)
+        .text(model.beams[contact.beam_b].name)
+        .integer(contact.element_b)
+        .number(contact.zeta_a)
+        .number(contact.theta_a)
+        .number(contact.zeta_b)
+        .number(contact.theta_b)
+        .number(contact.gap)
+        .vector(contact.force_on_a)
+        .text(std::string(to_string(contact.status)))
+        .integer(contact.local_iterations);
+    const long nonfinite_points =
+        count_nonfinite(contact.point_a) + count_nonfinite(contact.point_b);
+    if (row.nonfinite() + nonfinite_points > 0) {
+      nonfinite_dropped_ += row.nonfinite() + nonfinite_points;
+      continue;
+    }
+    finite_contacts.push_back(contact);
+    if (formulation_) contact_rows_.push_back(row.str());
+  }
+
+  if (!scene_.output.vtk) return;
+  Snapshot snapshot{record.substep, record.time, committed_state.position_converged,
+                    committed_state.rotation_converged, std::move(finite_contacts)};
+  if (record.substep % scene_.output.vtk_every == 0) {
+    write_vtu(snapshot);
+    pending_last_.reset();
+  } else {
+    pending_last_ = std::move(snapshot);
+  }
+}
+
+void RunRecorder::finish(const SolveResult& result, const ContactStatistics* contact_statistics,
+                         double wall_time_s) {
+  if (finished_) throw std::logic_error("RunRecorder::finish called twice");
+  finished_ = true;
+  if (pending_last_) {
+    write_vtu(*pending_last_);
+    pending_last_.reset();
+  }
+
+  const Model& model = scene_.model;
+  write_atomically(output_dir_ / "newton.csv",
+                   join_csv("substep,time,iteration,l_error,d_error", newton_rows_));
+  write_atomically(output_dir_ / "steps.csv",
+                   join_csv("substep,time,iterations,converged,bisections", step_rows_));
+  std::string monitor_header = "time";
+  for (const Monitor& monitor : model.monitors) {
+    for (const char* quantity :
+         {"ux", "uy", "uz", "rx", "ry", "rz", "fx", "fy", "fz", "mx", "my", "mz"}) {
+      monitor_header += ',';
+      monitor_header += csv_text(monitor.name + "." + quantity);
+    }
+  }
+  write_atomically(output_dir_ / "monitors.csv", join_csv(monitor_header, monitor_rows_));
+  if (formulation_) {
+    write_atomically(output_dir_ / "contacts.csv",
+                     join_csv("substep,time,beam_a,element_a,beam_b,element_b,zeta_a,theta_a,"
+                              "zeta_b,theta_b,gap,fx,fy,fz,status,local_iterations",
+                              contact_rows_));
+  }
+
+  const auto finite_or_null = [this](double value) -> nlohmann::ordered_json {
+    if (std::isfinite(value)) return value;
+    ++nonfinite_dropped_;
+    return nullptr;
+  };
+  nlohmann::ordered_json summary;
+  summary["scene"] = scene_.name;
+  summary["formulation"] = formulation_ ? nlohmann::ordered_json(*formulation_) : nullptr;
+  summary["converged"] = result.converged;
+  summary["substeps"] = result.substeps;
+  summary["bisections"] = result.bisections;
+  summary["newton_iterations"] = result.newton_iterations;
+  summary["wall_time_s"] = finite_or_null(wall_time_s);
+  summary["final_time"] = finite_or_null(result.final_time);
+  summary["failure"] = result.failure;
+  summary["assembly_time_s"] = finite_or_null(result.assembly_time_s);
+  summary["linear_solve_time_s"] = finite_or_null(result.linear_solve_time_s);
+  int iterations_max = 0;
+  double iterations_sum = 0.0;
+  for (int iterations : iterations_per_substep_) {
+    iterations_max = std::max(iterations_max, iterations);
+    iterations_sum += iterations;
+  }
+  summary["iterations_per_substep_max"] = iterations_max;
+  summary["iterations_per_substep_mean"] =
+      iterations_per_substep_.empty()
+          ? 0.0
+          : iterations_sum / static_cast<double>(iterations_per_substep_.size());
+  if (contact_statistics != nullptr) {
+    const ContactStatistics& statistics = *contact_statistics;
+    summary["max_penetration"] = finite_or_null(statistics.max_penetration);
+    summary["active_contacts_max"] = statistics.active_contacts_max;
+    summary["local_iterations_max"] = statistics.local_iterations_max;
+    summary["contact_time_s"] = finite_or_null(statistics.contact_time_s);
+    summary["broad_phase_time_s"] = finite_or_null(statistics.broad_phase_time_s);
+    nlohmann::ordered_json counts = nlohmann::ordered_json::object();
+    for (int s = 0; s < kLocalStatusCount; ++s) {
+      counts[std::string(to_string(static_cast<LocalStatus>(s)))] = statistics.status_counts[s];
+    }
+    summary["local_status_counts"] = std::move(counts);
+  }
+  summary["nonfinite_values_dropped"] = nonfinite_dropped_;
+  write_atomically(output_dir_ / "summary.json", summary.dump(2) + "\n");
+}
+
+bool RunRecorder::write_vtu(const Snapshot& snapshot) {
+  const Model& model = scene_.model;
+  const OutputSettings& output = scene_.output;
+
+  long nonfinite = std::isfinite(snapshot.time) ? 0 : 1;
+  for (const Vec3& p : snapshot.positions) nonfinite += count_nonfinite(p);
+  for (const Mat3& q : snapshot.rotations) nonfinite += count_nonfinite(q);
+  if (nonfinite > 0) {
+    nonfinite_dropped_ += nonfinite;
+    return false;
+  }
+
+  const std::vector<Vec3> surface =
+      surface_points(model, output, snapshot.positions, snapshot.rotations);
+  const int stations = output.surface_points_zeta + 1;
+  const int around = output.surface_points_theta;
+  const long surface_point_total = static_cast<long>(surface.size());
+  long centerline_point_total = 0;
+  for (const Beam& beam : model.beams)
+    centerline_point_total += static_cast<long>(beam.nodes.size());
+  const long contact_total = static_cast<long>(snapshot.contacts.size());
+  const long point_total = surface_point_total + centerline_point_total + contact_total;
+  const long quad_total =
+      static_cast<long>(model.elements.size()) * output.surface_points_zeta * around;
+  const long cell_total = quad_total + static_cast<long>(model.beams.size()) + contact_total;
+
+  std::string out;
+  out.reserve(static_cast<std::size_t>(point_total) * 120 +
+              static_cast<std::size_t>(cell_total) * 40);
+  out +=
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n<UnstructuredGrid>\n";
+  out += "<Piece NumberOfPoints=\"" + std::to_string(point_total) + "\" NumberOfCells=\"" +
+         std::to_string(cell_total) + "\">\n";
+
+  out += "<PointData Vectors=\"displacement\" Scalars=\"gap\">\n";
+  out +=
+      "<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" "
+      "format=\"ascii\">\n";
+  for (long i = 0; i < surface_point_total; ++i) {
+    append_vector(out, surface[i] - reference_surface_[i], kVtuDigits);
+  }
+  for (const Beam& beam : model.beams) {
+    for (int node : beam.nodes) {
+      append_vector(out, snapshot.positions[node] - model.nodes[node].reference_position,
+                    kVtuDigits);
+    }
+  }
+  for (long c = 0; c < contact_total; ++c) out += "0 0 0\n";
+  out += "</DataArray>\n";
+  out +=
+      "<DataArray type=\"Float64\" Name=\"contact_force\" NumberOfComponents=\"3\" "
+      "format=\"ascii\">\n";
+  for (long i = 0; i < surface_point_total + centerline_point_total; ++i) out += "0 0 0\n";
+  for (const ContactReport& contact : snapshot.contacts) {
+    append_vector(out, contact.force_on_a, kVtuDigits);
+  }
+  out += "</DataArray>\n";
+  out += "<DataArray type=\"Float64\" Name=\"gap\" format=\"ascii\">\n";
+  for (long i = 0; i < surface_point_total + centerline_point_total; ++i) out += "0\n";
+  for (const ContactReport& contact : snapshot.contacts) {
+    append_number(out, contact.gap, kVtuDigits);
+    out += '\n';
+  }
+  out += "</DataArray>\n</PointData>\n";
+
+  out += "<CellData Scalars=\"beam\">\n<DataArray type=\"Int32\" Name=\"beam\" format=\"ascii\">\n";
+  for (const Element& element : model.elements) {
+    const std::string beam = std::to_string(element.beam) + "\n";
+    for (int q = 0; q < output.surface_points_zeta * around; ++q) out += beam;
+  }
+  for (std::size_t b = 0; b < model.beams.size(); ++b) out += std::to_string(b) + "\n";
+  for (const ContactReport& contact : snapshot.contacts)
+    out += std::to_string(contact.beam_a) + "\n";
+  out += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"kind\" format=\"ascii\">\n";
+  for (long q = 0; q < quad_total; ++q) out += std::to_string(kKindSurface) + "\n";
+  for (std::size_t b = 0; b < model.beams.size(); ++b)
+    out += std::to_string(kKindCenterline) + "\n";
+  for (long c = 0; c < contact_total; ++c) out += std::to_string(kKindContact) + "\n";
+  out += "</DataArray>\n</CellData>\n";
+
+  out += "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const Vec3& p : surface) append_vector(out, p, kVtuDigits);
+  for (const Beam& beam : model.beams) {
+    for (int node : beam.nodes) append_vector(out, snapshot.positions[node], kVtuDigits);
+  }
+  for (const ContactReport& contact : snapshot.contacts) {
+    append_vector(out, contact.point_a, kVtuDigits);
+  }
+  out += "</DataArray>\n</Points>\n";
+
+  // Quads (j, i) → (j, i+1) → (j+1, i+1) → (j+1, i): first edge along θ, last along ζ,
+  // so the right-hand normal (Γ,θ × Γ,ζ) points outward (formulation.md §3).
+  out += "<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t e = 0; e < model.elements.size(); ++e) {
+    const long base = static_cast<long>(e) * stations * around;
+    for (int j = 0; j < output.surface_points_zeta; ++j) {
+      for (int i = 0; i < around; ++i) {
+        const long next = (i + 1) % around;
+        const long p00 = base + static_cast<long>(j) * around + i;
+        const long p01 = base + static_cast<long>(j) * around + next;
+        const long p11 = base + static_cast<long>(j + 1) * around + next;
+        const long p10 = base + static_cast<long>(j + 1) * around + i;
+        out += std::to_string(p00) + ' ' + std::to_string(p01) + ' ' + std::to_string(p11) + ' ' +
+               std::to_string(p10) + '\n';
+      }
+    }
+  }
+  long next_point = surface_point_total;
+  for (const Beam& beam : model.beams) {
+    for (std::size_t k = 0; k < beam.nodes.size(); ++k) {
+      if (k > 0) out += ' ';
+      out += std::to_string(next_point++);
+    }
+    out += '\n';
+  }
+  for (long c = 0; c < contact_total; ++c) out += std::to_string(next_point++) + "\n";
+  out += "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  long offset = 0;
+  for (long q = 0; q < quad_total; ++q) {
+    offset += 4;
+    out += std::to_string(offset) + "\n";
+  }
+  for (const Beam& beam : model.beams) {
+    offset += static_cast<long>(beam.nodes.size());
+    out += std::to_string(offset) + "\n";
+  }
+  for (long c = 0; c < contact_total; ++c) out += std::to_string(++offset) + "\n";
+  out += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (long q = 0; q < quad_total; ++q) out += std::to_string(kVtkQuad) + "\n";
+  for (std::size_t b = 0; b < model.beams.size(); ++b) out += std::to_string(kVtkPolyLine) + "\n";
+  for (long c = 0; c < contact_total; ++c) out += std::to_string(kVtkVertex) + "\n";
+  out += "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+
+  const std::string name = step_file_name(snapshot.substep);
+  write_atomically(output_dir_ / "vtk" / name, out);
+  vtk_files_.push_back({snapshot.time, "vtk/" + name});
+  write_pvd();
+  return true;
+}
+
+void RunRecorder::write_pvd() const {
+  std::string out =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+  for (const WrittenFile& file : vtk_files_) {
+    out += "<DataSet timestep=\"";
+    append_number(out, file.time, kCsvDigits);
+    out += "\" group=\"\" part=\"0\" file=\"" + file.relative_path + "\"/>\n";
+  }
+  out += "</Collection>\n</VTKFile>\n";
+  write_atomically(output_dir_ / "results.pvd", out);
+}
+
+}  // namespace bc

@@ -1,0 +1,128 @@
+// The run recorder: writes what one solve of a scene produced into an output
+// directory (design.md, "recorder"): the Newton log, the sub-step table, the
+// monitored nodes, the active contacts, a summary, and VTK files of the beam
+// surfaces (formulation.md §3) for ParaView.
+//
+// Files written in `output_dir` (created by the constructor):
+//   summary.json   scene, formulation (string, or null for "none"), converged, substeps,
+//                  bisections, newton_iterations, wall_time_s, final_time, failure
+//                  (empty when converged), assembly_time_s, linear_solve_time_s,
+//                  iterations_per_substep_max, iterations_per_substep_mean (0 without
+//                  sub-steps), nonfinite_values_dropped; with contact statistics also
+//                  max_penetration, active_contacts_max, local_iterations_max,
+//                  contact_time_s, broad_phase_time_s, local_status_counts {status: count}.
+//   newton.csv     substep,time,iteration,l_error,d_error             (one row per iteration)
+//   steps.csv      substep,time,iterations,converged,bisections        (converged: 1 or 0)
+//   monitors.csv   time, then per monitor M: M.ux..M.uz (x⁰ − X [m]), M.rx..M.rz (total
+//                  rotation vector [rad]), M.fx..M.fz (reaction force [N]), M.mx..M.mz
+//                  (reaction moment [N m]); a row of zeros at time 0, then one per sub-step.
+//   contacts.csv   substep,time,beam_a,element_a,beam_b,element_b,zeta_a,theta_a,zeta_b,
+//                  theta_b,gap,fx,fy,fz,status,local_iterations   (only with a formulation;
+//                  beams by name, elements by index within the beam, force on beam A)
+//   vtk/step_<k:05>.vtu and results.pvd (only when scene.output.vtk): see write_vtu below.
+//
+// Numbers in CSV files are written with 15 significant digits, in VTU files with 10.
+//
+// Robustness:
+//   * Every file is written under "<name>.tmp" in its final directory and then renamed,
+//     so an interrupted run never leaves a half-written file under its final name.
+//   * No NaN or Inf is ever written. A CSV row containing a non-finite number is not
+//     written at all; a VTU file whose node positions or rotations are non-finite is not
+//     written (nor listed in results.pvd); a contact with a non-finite value is left out
+//     of both contacts.csv and the VTU (counted once); a non-finite summary number is
+//     written as null. Each such omission adds the number of non-finite values it held
+//     to summary.json's "nonfinite_values_dropped" (one NaN reaching one output counts 1;
+//     a NaN node position counts once for monitors.csv, if monitored, and once for the VTU).
+//   * Errors of use (a state or reaction vector whose size does not match the model,
+//     a contact naming a beam that does not exist, recording after finish) throw
+//     std::invalid_argument or std::logic_error; an I/O failure throws std::runtime_error
+//     naming the file.
+//
+// Buffering: CSV rows are kept in memory and written by finish(); VTU files and
+// results.pvd are written as the sub-steps come.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "beams/model.hpp"
+#include "beams/model_state.hpp"
+#include "beams/static_solver.hpp"
+#include "benchmarks/harness/scene.hpp"
+#include "formulations/contact_formulation.hpp"
+
+namespace bc {
+
+class RunRecorder {
+ public:
+  /// @param scene        the scene being solved; copied, so it need not outlive the recorder
+  /// @param output_dir   created (with parents) if missing; files in it are overwritten
+  /// @param formulation  name of the contact formulation, "none" without contact
+  /// Writes vtk/step_00000.vtu (reference configuration) and results.pvd when VTK output
+  /// is on. Throws std::invalid_argument on scene.output.vtk_every < 1,
+  /// surface_points_zeta < 1 or surface_points_theta < 3.
+  RunRecorder(const Scene& scene, std::filesystem::path output_dir, std::string formulation);
+
+  /// One Newton iteration (any attempt, converged or not).
+  void record_iteration(const NewtonRecord& record);
+
+  /// One converged sub-step with its committed state (increment zero), the reaction
+  /// per node (size = node count) and the active contacts.
+  void record_substep(const SubstepRecord& record, const ModelState& committed_state,
+                      const std::vector<NodeReaction>& reactions,
+                      const std::vector<ContactReport>& contacts);
+
+  /// Write the last sub-step's VTU if it was skipped by vtk_every, the CSV files and
+  /// summary.json. `contact_statistics` is null without contact. Call once.
+  void finish(const SolveResult& result, const ContactStatistics* contact_statistics,
+              double wall_time_s);
+
+  const std::filesystem::path& output_dir() const { return output_dir_; }
+  /// Non-finite values dropped so far (see the file comment).
+  long nonfinite_values_dropped() const { return nonfinite_dropped_; }
+
+ private:
+  /// Geometry of one written (or pending) sub-step.
+  struct Snapshot {
+    int substep = 0;
+    double time = 0.0;
+    std::vector<Vec3> positions;
+    std::vector<Mat3> rotations;
+    std::vector<ContactReport> contacts;
+  };
+
+  /// vtk/step_<k:05>.vtu, VTK XML UnstructuredGrid (ASCII), points in this order:
+  ///   (a) beam surfaces: per element (model order), surface_points_zeta + 1 stations
+  ///       ζ_j = −1 + 2j/Z between its end nodes, each with surface_points_theta points
+  ///       θ_i = 2πi/T: Γ = N1 x_A + N2 x_B + (N1 Q_A + N2 Q_B) c(θ_i); VTK_QUAD cells
+  ///       (Z·T per element) ordered so that their normals point outward;
+  ///   (b) centerlines: per beam, its nodes in order, one VTK_POLY_LINE;
+  ///   (c) contacts: point_a of each contact, one VTK_VERTEX each.
+  /// Point data: "displacement" (surface: Γ − Γ_reference; centerline: x⁰ − X; contact: 0),
+  /// "contact_force" (force on A at contact points, else 0), "gap" (at contact points,
+  /// else 0). Cell data: "beam" (index; beam_a for contacts), "kind" (0 surface,
+  /// 1 centerline, 2 contact). Returns false (and counts) when the geometry is non-finite.
+  bool write_vtu(const Snapshot& snapshot);
+  void write_pvd() const;
+
+  Scene scene_;
+  std::filesystem::path output_dir_;
+  std::optional<std::string> formulation_;  ///< empty for "none"
+
+  std::vector<Vec3> reference_surface_;  ///< Γ of the reference configuration, VTU order
+
+  std::vector<std::string> newton_rows_, step_rows_, monitor_rows_, contact_rows_;
+  std::vector<int> iterations_per_substep_;
+  struct WrittenFile {
+    double time;
+    std::string relative_path;
+  };
+  std::vector<WrittenFile> vtk_files_;
+  std::optional<Snapshot> pending_last_;  ///< last sub-step, when vtk_every skipped it
+  long nonfinite_dropped_ = 0;
+  bool finished_ = false;
+};
+
+}  // namespace bc

@@ -1,0 +1,921 @@
+// Scene reader of benchmarks/harness/scene.hpp: TOML text → validated Scene.
+//
+// The format is documented in benchmarks/scenes/README.md. Reading goes in
+// this order, so that names are known before they are referenced:
+//   1. syntax (toml++), unknown top-level tables
+//   2. [scene], [solver], [[material]], [[section]]
+//   3. [[beam]] (meshed with add_straight_beam / add_arc_beam)
+//   4. [[support]], [[monitor]] (node references "BEAM.start|end|<index>")
+//   5. [[step]] with its motions, waves and loads (DOF conflict checks)
+//   6. [contact], [output]
+// Every failure throws SceneError(file, key, message) with key the TOML path of
+// the offending value ("beam[1].elements", "step[0].motion[2].node").
+#include "benchmarks/harness/scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace bc {
+
+namespace {
+
+std::string compose_what(const std::string& file, const std::string& key,
+                         const std::string& message) {
+  std::string text = file.empty() ? std::string("<scene>") : file;
+  text += ": ";
+  if (!key.empty()) text += key + ": ";
+  return text + message;
+}
+
+}  // namespace
+
+SceneError::SceneError(const std::string& file, const std::string& key, const std::string& message)
+    : std::runtime_error(compose_what(file, key, message)), file_(file), key_(key) {}
+
+namespace {
+
+constexpr std::array<std::string_view, 6> kDofNames{"ux", "uy", "uz", "rx", "ry", "rz"};
+constexpr std::array<std::string_view, 5> kFormulations{"none", "msms", "point_to_point",
+                                                        "line_to_line", "node_to_surface"};
+
+std::string format_number(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+std::string in_quotes(std::string_view text) { return "'" + std::string(text) + "'"; }
+
+template <typename Container>
+std::string join(const Container& items) {
+  std::string text;
+  for (const auto& item : items) {
+    if (!text.empty()) text += ", ";
+    text += std::string(item);
+  }
+  return text;
+}
+
+template <typename Map>
+std::vector<std::string> seen_keys(const Map& map) {
+  std::vector<std::string> keys;
+  for (const auto& entry : map) keys.push_back(entry.first);
+  return keys;
+}
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return node.is_array_of_tables() ? "an array of tables" : "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    case toml::node_type::none:
+      break;
+  }
+  return "nothing";
+}
+
+std::string line_suffix(const toml::source_region& where) {
+  if (where.begin.line == 0) return "";
+  return " (line " + std::to_string(where.begin.line) + ")";
+}
+
+/// Levenshtein distance, for "did you mean" hints on misspelt keys.
+int edit_distance(std::string_view a, std::string_view b) {
+  std::vector<int> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    int diagonal = row[0];
+    row[0] = static_cast<int>(i);
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const int above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+/// Read access to one TOML table with its path ("step[0].motion[2]") for messages.
+/// Construction rejects every key that is not in `allowed`.
+class TableReader {
+ public:
+  TableReader(const std::string& file, const toml::table& table, std::string path,
+              std::initializer_list<std::string_view> allowed)
+      : file_(file), table_(table), path_(std::move(path)) {
+    for (auto&& [key, value] : table_) {
+      const std::string_view name = key.str();
+      if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
+      std::string message = "unknown key " + in_quotes(name);
+      std::string_view closest;
+      int closest_distance = 3;
+      for (const std::string_view candidate : allowed) {
+        const int distance = edit_distance(name, candidate);
+        if (distance < closest_distance) {
+          closest_distance = distance;
+          closest = candidate;
+        }
+      }
+      if (!closest.empty()) message += " (did you mean " + in_quotes(closest) + "?)";
+      message += "; allowed keys here: " + join(allowed);
+      throw SceneError(file_, key_path(name), message + line_suffix(key.source()));
+    }
+  }
+
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+
+  std::string key_path(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+
+  const toml::node* find(std::string_view key) const { return table_.get(key); }
+  bool has(std::string_view key) const { return find(key) != nullptr; }
+
+  [[noreturn]] void fail(std::string_view key, const std::string& message) const {
+    const toml::node* node = find(key);
+    const toml::source_region& where = node != nullptr ? node->source() : table_.source();
+    throw SceneError(file_, key_path(key), message + line_suffix(where));
+  }
+
+  [[noreturn]] void fail_type(std::string_view key, std::string_view expected) const {
+    fail(key, "expected " + std::string(expected) + ", found " + type_name(*find(key)));
+  }
+
+  [[noreturn]] void fail_missing(std::string_view key, std::string_view expected) const {
+    fail(key, "missing required key " + in_quotes(key) + " (" + std::string(expected) + ")");
+  }
+
+  std::optional<double> number(std::string_view key) const {
+    const toml::node* node = find(key);
+    if (node == nullptr) return std::nullopt;
+    return number_of(*node, key);
+  }
+
+  double required_number(std::string_view key) const {
+    const std::optional<double> value = number(key);
+    if (!value) fail_missing(key, "a number");
+    return *value;
+  }
+
+  std::optional<long long> integer(std::string_view key) const {
+    const toml::node* node = find(key);
+    if (node == nullptr) return std::nullopt;
+    if (!node->is_integer()) fail_type(key, "an integer");
+    return node->as_integer()->get();
+  }
+
+  /// An integer in [min, max], `fallback` if absent (required if no fallback).
+  int bounded_integer(std::string_view key, std::optional<int> fallback, long long min,
+                      long long max) const {
+    const std::optional<long long> value = integer(key);
+    if (!value) {
+      if (!fallback) fail_missing(key, "an integer");
+      return *fallback;
+    }
+    if (*value < min || *value > max) {
+      fail(key, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
+                    "], found " + std::to_string(*value));
+    }
+    return static_cast<int>(*value);
+  }
+
+  std::optional<std::string> string(std::string_view key) const {
+    const toml::node* node = find(key);
+    if (node == nullptr) return std::nullopt;
+    if (!node->is_string()) fail_type(key, "a string");
+    return node->as_string()->get();
+  }
+
+  std::string required_string(std::string_view key) const {
+    const std::optional<std::string> value = string(key);
+    if (!value) fail_missing(key, "a string");
+    return *value;
+  }
+
+  bool boolean(std::string_view key, bool fallback) const {
+    const toml::node* node = find(key);
+    if (node == nullptr) return fallback;
+    if (!node->is_boolean()) fail_type(key, "a boolean (true or false)");
+    return node->as_boolean()->get();
+  }
+
+  std::optional<Vec3> vector(std::string_view key) const {
+    const toml::node* node = find(key);
+    if (node == nullptr) return std::nullopt;
+    const toml::array* array = node->as_array();
+    if (array == nullptr || array->size() != 3) {
+      fail(key,
+           "expected an array of 3 numbers [x, y, z], found " +
+               (array == nullptr ? type_name(*node)
+                                 : "an array of " + std::to_string(array->size()) + " elements"));
+    }
+    Vec3 result;
+    for (int i = 0; i < 3; ++i)
+      result[i] = number_of(*array->get(static_cast<std::size_t>(i)), key);
+    return result;
+  }
+
+  Vec3 required_vector(std::string_view key) const {
+    const std::optional<Vec3> value = vector(key);
+    if (!value) fail_missing(key, "an array of 3 numbers");
+    return *value;
+  }
+
+  /// The tables of an array of tables [[key]] (empty if absent).
+  std::vector<const toml::table*> tables(std::string_view key) const {
+    std::vector<const toml::table*> result;
+    const toml::node* node = find(key);
+    if (node == nullptr) return result;
+    const toml::array* array = node->as_array();
+    if (array == nullptr || !array->is_array_of_tables()) {
+      const std::string written = path_.empty() ? std::string(key) : key_path(key);
+      fail(key, "expected an array of tables [[" + written + "]], found " + type_name(*node));
+    }
+    for (const toml::node& element : *array) result.push_back(element.as_table());
+    return result;
+  }
+
+  /// The table [key], nullptr if absent.
+  const toml::table* table(std::string_view key) const {
+    const toml::node* node = find(key);
+    if (node == nullptr) return nullptr;
+    if (!node->is_table()) fail_type(key, "a table [" + key_path(key) + "]");
+    return node->as_table();
+  }
+
+  void require(std::string_view key, bool condition, std::string_view expected,
+               double found) const {
+    if (!condition)
+      fail(key, "expected " + std::string(expected) + ", found " + format_number(found));
+  }
+
+ private:
+  double number_of(const toml::node& node, std::string_view key) const {
+    double value = 0.0;
+    if (node.is_integer()) {
+      value = static_cast<double>(node.as_integer()->get());
+    } else if (node.is_floating_point()) {
+      value = node.as_floating_point()->get();
+    } else {
+      fail(key, "expected a number, found " + type_name(node));
+    }
+    if (!std::isfinite(value)) fail(key, "expected a finite number, found " + format_number(value));
+    return value;
+  }
+
+  const std::string& file_;
+  const toml::table& table_;
+  std::string path_;
+};
+
+std::string indexed(std::string_view name, std::size_t index) {
+  return std::string(name) + "[" + std::to_string(index) + "]";
+}
+
+/// Everything the reader needs to resolve names while building the model.
+struct SceneBuilder {
+  std::string file;
+  Scene scene;
+  std::map<std::string, int> material_index, section_index, beam_index;
+  std::vector<std::string> node_labels;  ///< "BEAM.k" for every global node
+  /// Per node and DOF: index of the support holding it, −1 if free.
+  std::vector<std::array<int, 6>> support_of;
+
+  void read(const toml::table& root);
+
+ private:
+  void read_scene_table(const TableReader& root);
+  void read_solver(const TableReader& root);
+  void read_materials(const TableReader& root);
+  void read_sections(const TableReader& root);
+  void read_beams(const TableReader& root);
+  void read_supports(const TableReader& root);
+  void read_monitors(const TableReader& root);
+  void read_steps(const TableReader& root);
+  void read_contact(const TableReader& root);
+  void read_output(const TableReader& root);
+
+  int resolve_node(const TableReader& table, std::string_view key) const;
+  std::string unique_name(const TableReader& table, std::set<std::string>& seen,
+                          std::string_view kind) const;
+};
+
+void SceneBuilder::read(const toml::table& root_table) {
+  const TableReader root(file, root_table, "",
+                         {"scene", "solver", "material", "section", "beam", "support", "monitor",
+                          "step", "contact", "output"});
+  read_scene_table(root);
+  read_solver(root);
+  read_materials(root);
+  read_sections(root);
+  read_beams(root);
+  read_supports(root);
+  read_monitors(root);
+  read_steps(root);
+  read_contact(root);
+  read_output(root);
+}
+
+std::string SceneBuilder::unique_name(const TableReader& table, std::set<std::string>& seen,
+                                      std::string_view kind) const {
+  const std::string name = table.required_string("name");
+  if (name.empty()) table.fail("name", "expected a non-empty " + std::string(kind) + " name");
+  if (!seen.insert(name).second) {
+    table.fail("name", "duplicate " + std::string(kind) + " name " + in_quotes(name) +
+                           ": names must be unique");
+  }
+  return name;
+}
+
+void SceneBuilder::read_scene_table(const TableReader& root) {
+  std::string stem = std::filesystem::path(file).stem().string();
+  scene.name = stem;
+  const toml::table* table = root.table("scene");
+  if (table == nullptr) {
+    if (stem.empty())
+      root.fail("scene", "missing [scene] table with a name (and no file name to default to)");
+    return;
+  }
+  const TableReader reader(file, *table, "scene", {"name", "description"});
+  if (const std::optional<std::string> name = reader.string("name")) {
+    if (name->empty()) reader.fail("name", "expected a non-empty scene name");
+    scene.name = *name;
+  } else if (stem.empty()) {
+    reader.fail_missing("name", "a string; no file name to default to");
+  }
+  scene.description = reader.string("description").value_or("");
+}
+
+void SceneBuilder::read_solver(const TableReader& root) {
+  const toml::table* table = root.table("solver");
+  if (table == nullptr) return;
+  const TableReader reader(file, *table, "solver",
+                           {"residual_tolerance", "relative_tolerance", "increment_tolerance",
+                            "max_iterations", "easy_iterations"});
+  SolverSettings& solver = scene.model.solver;
+  solver.residual_tolerance =
+      reader.number("residual_tolerance").value_or(solver.residual_tolerance);
+  reader.require("residual_tolerance", solver.residual_tolerance > 0.0, "a number > 0",
+                 solver.residual_tolerance);
+  solver.relative_tolerance =
+      reader.number("relative_tolerance").value_or(solver.relative_tolerance);
+  reader.require("relative_tolerance", solver.relative_tolerance >= 0.0, "a number ≥ 0",
+                 solver.relative_tolerance);
+  solver.increment_tolerance =
+      reader.number("increment_tolerance").value_or(solver.increment_tolerance);
+  reader.require("increment_tolerance", solver.increment_tolerance > 0.0, "a number > 0",
+                 solver.increment_tolerance);
+  solver.max_iterations = reader.bounded_integer("max_iterations", solver.max_iterations, 1, 10000);
+  solver.easy_iterations =
+      reader.bounded_integer("easy_iterations", solver.easy_iterations, 0, 10000);
+}
+
+void SceneBuilder::read_materials(const TableReader& root) {
+  std::set<std::string> seen;
+  const std::vector<const toml::table*> tables = root.tables("material");
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const TableReader reader(file, *tables[i], indexed("material", i), {"name", "E", "nu"});
+    Material material;
+    material.name = unique_name(reader, seen, "material");
+    material.youngs_modulus = reader.required_number("E");
+    reader.require("E", material.youngs_modulus > 0.0, "Young's modulus E > 0",
+                   material.youngs_modulus);
+    material.poisson_ratio = reader.required_number("nu");
+    reader.require("nu", material.poisson_ratio > -1.0 && material.poisson_ratio < 0.5,
+                   "Poisson's ratio nu in (-1, 0.5)", material.poisson_ratio);
+    material_index[material.name] = static_cast<int>(scene.model.materials.size());
+    scene.model.materials.push_back(material);
+  }
+}
+
+void SceneBuilder::read_sections(const TableReader& root) {
+  std::set<std::string> seen;
+  const std::vector<const toml::table*> tables = root.tables("section");
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const TableReader reader(file, *tables[i], indexed("section", i),
+                             {"name", "a", "b", "n", "shear_factor"});
+    const std::string name = unique_name(reader, seen, "section");
+    const double a = reader.required_number("a");
+    reader.require("a", a > 0.0, "semi-axis a > 0", a);
+    const double b = reader.required_number("b");
+    reader.require("b", b > 0.0, "semi-axis b > 0", b);
+    const double n = reader.required_number("n");
+    reader.require("n", n >= 2.0, "exponent n ≥ 2", n);
+    const double shear_factor = reader.number("shear_factor").value_or(1.0);
+    reader.require("shear_factor", shear_factor > 0.0, "shear_factor > 0", shear_factor);
+    section_index[name] = static_cast<int>(scene.model.sections.size());
+    scene.model.sections.push_back(NamedSection{name, SuperellipseSection(a, b, n, shear_factor)});
+  }
+}
+
+/// Default b semi-axis direction: global z, or global y if the beam axis is
+/// within about 2.6° of z (|e3 · ez| > 0.999).
+Vec3 default_b_axis(const Vec3& unit_tangent) {
+  return std::abs(unit_tangent.z()) > 0.999 ? Vec3::UnitY() : Vec3::UnitZ();
+}
+
+void SceneBuilder::read_beams(const TableReader& root) {
+  std::set<std::string> seen;
+  const std::vector<const toml::table*> tables = root.tables("beam");
+  if (tables.empty()) root.fail("beam", "the scene needs at least one [[beam]]");
+  Model& model = scene.model;
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const TableReader reader(file, *tables[i], indexed("beam", i),
+                             {"name", "start", "end", "arc_center", "arc_axis", "arc_angle_deg",
+                              "elements", "element_type", "section", "material", "b_axis"});
+    const std::string name = unique_name(reader, seen, "beam");
+    if (name.find('.') != std::string::npos) {
+      reader.fail("name", "beam name " + in_quotes(name) +
+                              " must not contain '.' (node references are 'BEAM.start')");
+    }
+    const int elements = reader.bounded_integer("elements", std::nullopt, 1, 1000000);
+
+    const std::string type_text = reader.string("element_type").value_or("quadratic");
+    if (type_text != "linear" && type_text != "quadratic") {
+      reader.fail("element_type",
+                  "expected \"linear\" or \"quadratic\", found " + in_quotes(type_text));
+    }
+    const ElementType type = type_text == "linear" ? ElementType::linear : ElementType::quadratic;
+
+    const std::string section_name = reader.required_string("section");
+    const auto section = section_index.find(section_name);
+    if (section == section_index.end()) {
+      reader.fail(
+          "section",
+          "unknown section " + in_quotes(section_name) + " (defined: " +
+              (section_index.empty() ? std::string("none") : join(seen_keys(section_index))) + ")");
+    }
+    const std::string material_name = reader.required_string("material");
+    const auto material = material_index.find(material_name);
+    if (material == material_index.end()) {
+      reader.fail("material", "unknown material " + in_quotes(material_name) + " (defined: " +
+                                  (material_index.empty() ? std::string("none")
+                                                          : join(seen_keys(material_index))) +
+                                  ")");
+    }
+
+    const Vec3 start = reader.required_vector("start");
+    const bool is_arc =
+        reader.has("arc_center") || reader.has("arc_axis") || reader.has("arc_angle_deg");
+    Vec3 unit_tangent;
+    Vec3 center, axis;
+    double angle = 0.0;
+    if (!is_arc) {
+      if (!reader.has("end")) {
+        reader.fail_missing("end",
+                            "[x, y, z] of a straight beam, or arc_center, arc_axis and "
+                            "arc_angle_deg of an arc");
+      }
+      const Vec3 end = reader.required_vector("end");
+      const double length = (end - start).norm();
+      if (!(length > 1e-12 * std::max(1.0, start.norm()))) {
+        reader.fail("end", "zero-length beam: end equals start");
+      }
+      unit_tangent = (end - start) / length;
+    } else {
+      if (reader.has("end")) {
+        reader.fail("end",
+                    "a beam is either straight (start, end) or an arc (start, arc_center, "
+                    "arc_axis, arc_angle_deg), not both");
+      }
+      center = reader.required_vector("arc_center");
+      axis = reader.required_vector("arc_axis");
+      const double angle_deg = reader.required_number("arc_angle_deg");
+      if (!(axis.norm() > 0.0)) reader.fail("arc_axis", "expected a non-zero axis direction");
+      axis.normalize();
+      if (angle_deg == 0.0) reader.fail("arc_angle_deg", "expected a non-zero arc angle, found 0");
+      angle = angle_deg * std::numbers::pi / 180.0;
+      const Vec3 radius_vector = start - center;
+      const double radius = radius_vector.norm();
+      if (!(radius > 1e-12 * std::max(1.0, start.norm()))) {
+        reader.fail("arc_center", "zero-radius arc: arc_center equals start");
+      }
+      if (std::abs(axis.dot(radius_vector)) > 1e-9 * radius) {
+        reader.fail("arc_axis",
+                    "arc_axis must be orthogonal to start − arc_center (the arc lies "
+                    "in the plane through start normal to arc_axis)");
+      }
+      unit_tangent = (angle > 0.0 ? 1.0 : -1.0) * axis.cross(radius_vector).normalized();
+    }
+
+    Vec3 b_axis = default_b_axis(unit_tangent);
+    if (const std::optional<Vec3> given = reader.vector("b_axis")) {
+      const double norm = given->norm();
+      if (!(norm > 0.0)) reader.fail("b_axis", "expected a non-zero direction, found [0, 0, 0]");
+      if ((*given / norm - (*given / norm).dot(unit_tangent) * unit_tangent).norm() < 1e-8) {
+        reader.fail("b_axis", "b_axis is parallel to the beam axis" +
+                                  std::string(is_arc ? " (tangent at the start)" : "") +
+                                  "; give a direction across the beam");
+      }
+      b_axis = *given;
+    }
+
+    try {
+      if (is_arc) {
+        add_arc_beam(model, name, center, start, axis, angle, elements, type, section->second,
+                     material->second, b_axis);
+      } else {
+        add_straight_beam(model, name, start, reader.required_vector("end"), elements, type,
+                          section->second, material->second, b_axis);
+      }
+    } catch (const std::invalid_argument& error) {
+      throw SceneError(file, reader.path(), error.what());
+    }
+    const Beam& beam = model.beams.back();
+    beam_index[name] = static_cast<int>(model.beams.size()) - 1;
+    for (std::size_t k = 0; k < beam.nodes.size(); ++k)
+      node_labels.push_back(name + "." + std::to_string(k));
+  }
+  support_of.assign(model.nodes.size(), std::array<int, 6>{-1, -1, -1, -1, -1, -1});
+}
+
+int SceneBuilder::resolve_node(const TableReader& table, std::string_view key) const {
+  const std::string reference = table.required_string(key);
+  const std::size_t dot = reference.find('.');
+  const std::string expected_form = "expected \"BEAM.start\", \"BEAM.end\" or \"BEAM.<index>\"";
+  if (dot == std::string::npos || dot == 0 || dot + 1 == reference.size()) {
+    table.fail(key, expected_form + ", found " + in_quotes(reference));
+  }
+  const std::string beam_name = reference.substr(0, dot);
+  const std::string where = reference.substr(dot + 1);
+  const auto beam = beam_index.find(beam_name);
+  if (beam == beam_index.end()) {
+    table.fail(key, "unknown beam " + in_quotes(beam_name) + " in node reference " +
+                        in_quotes(reference) + " (beams: " + join(seen_keys(beam_index)) + ")");
+  }
+  const std::vector<int>& nodes = scene.model.beams[beam->second].nodes;
+  if (where == "start") return nodes.front();
+  if (where == "end") return nodes.back();
+  if (!std::all_of(where.begin(), where.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    table.fail(key, expected_form + ", found " + in_quotes(reference));
+  }
+  const std::size_t last = nodes.size() - 1;
+  if (where.size() > 9 || std::stoul(where) > last) {
+    table.fail(key, "node index " + where + " out of range in " + in_quotes(reference) + ": beam " +
+                        in_quotes(beam_name) + " has " + std::to_string(nodes.size()) +
+                        " nodes (indices 0.." + std::to_string(last) + ")");
+  }
+  return nodes[std::stoul(where)];
+}
+
+void SceneBuilder::read_supports(const TableReader& root) {
+  const std::vector<const toml::table*> tables = root.tables("support");
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const TableReader reader(file, *tables[i], indexed("support", i), {"node", "dofs", "driven"});
+    Support support;
+    support.node = resolve_node(reader, "node");
+    support.driven = reader.boolean("driven", false);
+    const toml::node* dofs = reader.find("dofs");
+    if (dofs == nullptr || (dofs->is_string() && dofs->as_string()->get() == "all")) {
+      support.dofs.fill(true);
+    } else if (const toml::array* list = dofs->as_array()) {
+      if (list->empty()) reader.fail("dofs", "expected \"all\" or a non-empty list of DOF names");
+      for (const toml::node& entry : *list) {
+        const auto* text = entry.as_string();
+        const auto name = std::find(kDofNames.begin(), kDofNames.end(),
+                                    text != nullptr ? std::string_view(text->get()) : "");
+        if (name == kDofNames.end()) {
+          reader.fail("dofs", "expected DOF names among " + join(kDofNames) + ", found " +
+                                  (text != nullptr ? in_quotes(text->get()) : type_name(entry)));
+        }
+        const std::size_t k = static_cast<std::size_t>(name - kDofNames.begin());
+        if (support.dofs[k]) reader.fail("dofs", "DOF " + in_quotes(*name) + " listed twice");
+        support.dofs[k] = true;
+      }
+    } else {
+      reader.fail("dofs",
+                  "expected \"all\" or a list such as [\"ux\", \"uy\", \"uz\"], found " +
+                      (dofs->is_string() ? in_quotes(dofs->as_string()->get()) : type_name(*dofs)));
+    }
+    const int index = static_cast<int>(scene.model.supports.size());
+    for (std::size_t k = 0; k < 6; ++k) {
+      if (!support.dofs[k]) continue;
+      int& holder = support_of[static_cast<std::size_t>(support.node)][k];
+      if (holder >= 0) {
+        reader.fail("node", "DOF " + std::string(kDofNames[k]) + " of node " +
+                                node_labels[static_cast<std::size_t>(support.node)] +
+                                " is already held by support[" + std::to_string(holder) + "]");
+      }
+      holder = index;
+    }
+    scene.model.supports.push_back(support);
+  }
+}
+
+void SceneBuilder::read_monitors(const TableReader& root) {
+  std::set<std::string> seen;
+  const std::vector<const toml::table*> tables = root.tables("monitor");
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const TableReader reader(file, *tables[i], indexed("monitor", i), {"name", "node"});
+    Monitor monitor;
+    monitor.name = unique_name(reader, seen, "monitor");
+    monitor.node = resolve_node(reader, "node");
+    scene.model.monitors.push_back(monitor);
+  }
+}
+
+/// The motions of one step, merged per node, with the origin of every
+/// prescribed DOF for conflict messages.
+class StepMotions {
+ public:
+  StepMotions(const SceneBuilder& builder, LoadStep& step) : builder_(builder), step_(step) {}
+
+  /// Prescribe `dofs` of `node` (values in `motion`) for the entry at `key`.
+  void add(const TableReader& table, std::string_view key, const PrescribedMotion& motion) {
+    const std::size_t node = static_cast<std::size_t>(motion.node);
+    const std::string& label = builder_.node_labels[node];
+    for (std::size_t k = 0; k < 6; ++k) {
+      if (!motion.dofs[k]) continue;
+      const int support = builder_.support_of[node][k];
+      if (support >= 0 &&
+          !builder_.scene.model.supports[static_cast<std::size_t>(support)].driven) {
+        table.fail(key, "DOF " + std::string(kDofNames[k]) + " of node " + label +
+                            " is held by the clamped support support[" + std::to_string(support) +
+                            "] (driven = false) and cannot be moved; set driven = true there");
+      }
+      const auto earlier = origin_.find({motion.node, static_cast<int>(k)});
+      if (earlier != origin_.end()) {
+        table.fail(key, "DOF " + std::string(kDofNames[k]) + " of node " + label +
+                            " is already prescribed in this step by " + earlier->second);
+      }
+      origin_[{motion.node, static_cast<int>(k)}] = table.path();
+    }
+    const auto existing = motion_of_node_.find(motion.node);
+    if (existing == motion_of_node_.end()) {
+      motion_of_node_[motion.node] = step_.motions.size();
+      step_.motions.push_back(motion);
+      return;
+    }
+    PrescribedMotion& merged = step_.motions[existing->second];
+    for (std::size_t k = 0; k < 6; ++k) {
+      if (!motion.dofs[k]) continue;
+      merged.dofs[k] = true;
+      if (k < 3) {
+        merged.displacement[static_cast<Eigen::Index>(k)] =
+            motion.displacement[static_cast<Eigen::Index>(k)];
+      }
+    }
+    if (motion.dofs[3]) merged.rotation_vector = motion.rotation_vector;
+  }
+
+  bool prescribed(int node, int dof) const { return origin_.count({node, dof}) > 0; }
+
+ private:
+  const SceneBuilder& builder_;
+  LoadStep& step_;
+  std::map<int, std::size_t> motion_of_node_;
+  std::map<std::pair<int, int>, std::string> origin_;
+};
+
+void SceneBuilder::read_steps(const TableReader& root) {
+  std::set<std::string> seen;
+  const std::vector<const toml::table*> tables = root.tables("step");
+  if (tables.empty()) root.fail("step", "the scene needs at least one [[step]]");
+  Model& model = scene.model;
+  double previous_end_time = 0.0;
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const TableReader reader(
+        file, *tables[i], indexed("step", i),
+        {"name", "end_time", "substeps", "adaptive", "max_bisections", "motion", "wave", "load"});
+    LoadStep step;
+    if (reader.has("name")) {
+      step.name = unique_name(reader, seen, "step");
+    } else {
+      step.name = "step" + std::to_string(i + 1);
+      if (!seen.insert(step.name).second) {
+        reader.fail_missing("name",
+                            "the default name " + in_quotes(step.name) + " is already taken");
+      }
+    }
+    step.end_time = reader.required_number("end_time");
+    if (!(step.end_time > previous_end_time)) {
+      reader.fail("end_time",
+                  i == 0 ? "expected end_time > 0, found " + format_number(step.end_time)
+                         : "expected end_time > step[" + std::to_string(i - 1) +
+                               "].end_time = " + format_number(previous_end_time) +
+                               " (strictly increasing), found " + format_number(step.end_time));
+    }
+    previous_end_time = step.end_time;
+    step.substeps = reader.bounded_integer("substeps", std::nullopt, 1, 10000000);
+    step.adaptive = reader.boolean("adaptive", true);
+    step.max_bisections = reader.bounded_integer("max_bisections", 10, 0, 60);
+
+    StepMotions motions(*this, step);
+    const std::vector<const toml::table*> motion_tables = reader.tables("motion");
+    for (std::size_t j = 0; j < motion_tables.size(); ++j) {
+      const TableReader motion_reader(
+          file, *motion_tables[j], reader.key_path(indexed("motion", j)),
+          {"node", "displacement", "rotation_axis", "rotation_angle_deg", "rotation_angle"});
+      PrescribedMotion motion;
+      motion.node = resolve_node(motion_reader, "node");
+      if (const std::optional<Vec3> displacement = motion_reader.vector("displacement")) {
+        motion.displacement = *displacement;
+        motion.dofs[0] = motion.dofs[1] = motion.dofs[2] = true;
+      }
+      const bool has_degrees = motion_reader.has("rotation_angle_deg");
+      const bool has_radians = motion_reader.has("rotation_angle");
+      if (has_degrees && has_radians) {
+        motion_reader.fail("rotation_angle", "give rotation_angle_deg or rotation_angle, not both");
+      }
+      const std::optional<Vec3> axis = motion_reader.vector("rotation_axis");
+      if (axis.has_value() != (has_degrees || has_radians)) {
+        motion_reader.fail(
+            axis ? "rotation_axis" : (has_degrees ? "rotation_angle_deg" : "rotation_angle"),
+            "a rotation needs both rotation_axis and rotation_angle_deg (or "
+            "rotation_angle in rad)");
+      }
+      if (axis) {
+        if (!(axis->norm() > 0.0)) motion_reader.fail("rotation_axis", "expected a non-zero axis");
+        const double angle = has_degrees ? motion_reader.required_number("rotation_angle_deg") *
+                                               std::numbers::pi / 180.0
+                                         : motion_reader.required_number("rotation_angle");
+        motion.rotation_vector = axis->normalized() * angle;
+        motion.dofs[3] = motion.dofs[4] = motion.dofs[5] = true;
+      }
+      if (std::none_of(motion.dofs.begin(), motion.dofs.end(), [](bool d) { return d; })) {
+        motion_reader.fail("node",
+                           "a motion needs a displacement and/or a rotation "
+                           "(rotation_axis with rotation_angle_deg)");
+      }
+      motions.add(motion_reader, "node", motion);
+    }
+
+    const std::vector<const toml::table*> wave_tables = reader.tables("wave");
+    for (std::size_t j = 0; j < wave_tables.size(); ++j) {
+      const TableReader wave_reader(
+          file, *wave_tables[j], reader.key_path(indexed("wave", j)),
+          {"beam", "component", "amplitude", "wavelength", "along", "phase"});
+      const std::string beam_name = wave_reader.required_string("beam");
+      const auto beam = beam_index.find(beam_name);
+      if (beam == beam_index.end()) {
+        wave_reader.fail("beam", "unknown beam " + in_quotes(beam_name) +
+                                     " (beams: " + join(seen_keys(beam_index)) + ")");
+      }
+      const std::string component = wave_reader.required_string("component");
+      const auto dof = std::find(kDofNames.begin(), kDofNames.begin() + 3, component);
+      if (dof == kDofNames.begin() + 3) {
+        wave_reader.fail("component",
+                         "expected \"ux\", \"uy\" or \"uz\", found " + in_quotes(component));
+      }
+      const double amplitude = wave_reader.required_number("amplitude");
+      const double wavelength = wave_reader.required_number("wavelength");
+      wave_reader.require("wavelength", wavelength > 0.0, "a wavelength > 0", wavelength);
+      const std::string along = wave_reader.required_string("along");
+      if (along != "x" && along != "y" && along != "z") {
+        wave_reader.fail("along", "expected \"x\", \"y\" or \"z\", found " + in_quotes(along));
+      }
+      const Eigen::Index along_index = along[0] - 'x';
+      const double phase = wave_reader.number("phase").value_or(0.0);
+      const std::size_t k = static_cast<std::size_t>(dof - kDofNames.begin());
+      for (const int node : model.beams[beam->second].nodes) {
+        PrescribedMotion motion;
+        motion.node = node;
+        motion.dofs[k] = true;
+        const double coordinate = model.nodes[node].reference_position[along_index];
+        motion.displacement[static_cast<Eigen::Index>(k)] =
+            amplitude * std::sin(2.0 * std::numbers::pi * coordinate / wavelength + phase);
+        motions.add(wave_reader, "beam", motion);
+      }
+    }
+
+    const std::vector<const toml::table*> load_tables = reader.tables("load");
+    for (std::size_t j = 0; j < load_tables.size(); ++j) {
+      const TableReader load_reader(file, *load_tables[j], reader.key_path(indexed("load", j)),
+                                    {"node", "force", "moment"});
+      NodalLoad load;
+      load.node = resolve_node(load_reader, "node");
+      const std::optional<Vec3> force = load_reader.vector("force");
+      const std::optional<Vec3> moment = load_reader.vector("moment");
+      if (!force && !moment) load_reader.fail("node", "a load needs a force and/or a moment");
+      load.force = force.value_or(Vec3::Zero());
+      load.moment = moment.value_or(Vec3::Zero());
+      for (std::size_t k = 0; k < 6; ++k) {
+        const double value = k < 3 ? load.force[static_cast<Eigen::Index>(k)]
+                                   : load.moment[static_cast<Eigen::Index>(k - 3)];
+        if (value == 0.0) continue;
+        const std::size_t node = static_cast<std::size_t>(load.node);
+        if (support_of[node][k] >= 0 || motions.prescribed(load.node, static_cast<int>(k))) {
+          load_reader.fail(k < 3 ? "force" : "moment",
+                           "load on DOF " + std::string(kDofNames[k]) + " of node " +
+                               node_labels[node] +
+                               " has no effect: that DOF is held by a support or a motion");
+        }
+      }
+      step.loads.push_back(load);
+    }
+    model.steps.push_back(std::move(step));
+  }
+}
+
+void SceneBuilder::read_contact(const TableReader& root) {
+  const toml::table* table = root.table("contact");
+  if (table == nullptr) return;
+  const TableReader reader(file, *table, "contact",
+                           {"formulation", "penalty", "penalty_rule", "margin", "local_tolerance",
+                            "local_max_iterations", "line_to_line_gauss_points",
+                            "node_to_surface_points_zeta", "node_to_surface_points_theta"});
+  ContactSettings& contact = scene.contact;
+  contact.formulation = reader.string("formulation").value_or("none");
+  if (std::find(kFormulations.begin(), kFormulations.end(), contact.formulation) ==
+      kFormulations.end()) {
+    reader.fail("formulation", "unknown formulation " + in_quotes(contact.formulation) +
+                                   "; expected one of " + join(kFormulations));
+  }
+  if (const std::optional<double> penalty = reader.number("penalty")) {
+    reader.require("penalty", *penalty > 0.0, "a penalty > 0", *penalty);
+    contact.penalty = *penalty;
+  } else if (contact.formulation != "none") {
+    reader.fail_missing("penalty",
+                        "a number > 0 for formulation " + in_quotes(contact.formulation));
+  }
+  reader.string("penalty_rule");  // documentation only: type-checked, not stored
+  contact.margin = reader.number("margin").value_or(contact.margin);
+  contact.local_tolerance = reader.number("local_tolerance").value_or(contact.local_tolerance);
+  reader.require("local_tolerance", contact.local_tolerance > 0.0, "a number > 0",
+                 contact.local_tolerance);
+  contact.local_max_iterations =
+      reader.bounded_integer("local_max_iterations", contact.local_max_iterations, 1, 100000);
+  contact.line_to_line_gauss_points =
+      reader.bounded_integer("line_to_line_gauss_points", contact.line_to_line_gauss_points, 1, 64);
+  contact.node_to_surface_points_zeta = reader.bounded_integer(
+      "node_to_surface_points_zeta", contact.node_to_surface_points_zeta, 1, 10000);
+  contact.node_to_surface_points_theta = reader.bounded_integer(
+      "node_to_surface_points_theta", contact.node_to_surface_points_theta, 1, 10000);
+}
+
+void SceneBuilder::read_output(const TableReader& root) {
+  const toml::table* table = root.table("output");
+  if (table == nullptr) return;
+  const TableReader reader(file, *table, "output",
+                           {"vtk", "vtk_every", "surface_points_theta", "surface_points_zeta"});
+  OutputSettings& output = scene.output;
+  output.vtk = reader.boolean("vtk", output.vtk);
+  output.vtk_every = reader.bounded_integer("vtk_every", output.vtk_every, 1, 100000000);
+  output.surface_points_theta =
+      reader.bounded_integer("surface_points_theta", output.surface_points_theta, 3, 100000);
+  output.surface_points_zeta =
+      reader.bounded_integer("surface_points_zeta", output.surface_points_zeta, 1, 100000);
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& toml_text, const std::string& file) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, file);
+  } catch (const toml::parse_error& error) {
+    const toml::source_position& at = error.source().begin;
+    throw SceneError(file, "",
+                     "TOML syntax error at line " + std::to_string(at.line) + ", column " +
+                         std::to_string(at.column) + ": " + std::string(error.description()));
+  }
+  SceneBuilder builder;
+  builder.file = file;
+  builder.scene.source = file;
+  builder.read(root);
+  return std::move(builder.scene);
+}
+
+Scene read_scene(const std::filesystem::path& file) {
+  std::ifstream stream(file, std::ios::binary);
+  if (!std::filesystem::is_regular_file(file) || !stream) {
+    throw SceneError(file.string(), "", "cannot open the scene file (does it exist?)");
+  }
+  std::ostringstream text;
+  text << stream.rdbuf();
+  Scene scene = parse_scene(text.str(), file.string());
+  scene.source = file;
+  return scene;
+}
+
+}  // namespace bc
