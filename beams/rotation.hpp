@@ -12,6 +12,8 @@
 
 #include <Eigen/Dense>
 
+#include <cmath>
+
 namespace bc {
 
 using Vec3 = Eigen::Vector3d;

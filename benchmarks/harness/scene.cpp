@@ -423,7 +423,8 @@ void SceneBuilder::read_sections(const TableReader& root) {
   const std::vector<const toml::table*> tables = root.tables("section");
   for (std::size_t i = 0; i < tables.size(); ++i) {
     const TableReader reader(file, *tables[i], indexed("section", i),
-                             {"name", "a", "b", "n", "shear_factor"});
+                             {"name", "a", "b", "n", "shear_factor", "area", "inertia_1",
+                              "inertia_2", "torsion_constant"});
     const std::string name = unique_name(reader, seen, "section");
     const double a = reader.required_number("a");
     reader.require("a", a > 0.0, "semi-axis a > 0", a);
@@ -433,8 +434,21 @@ void SceneBuilder::read_sections(const TableReader& root) {
     reader.require("n", n >= 2.0, "exponent n ≥ 2", n);
     const double shear_factor = reader.number("shear_factor").value_or(1.0);
     reader.require("shear_factor", shear_factor > 0.0, "shear_factor > 0", shear_factor);
+    SuperellipseSection section(a, b, n, shear_factor);
+    // Optional explicit stiffness constants (the contact surface stays the superellipse).
+    std::array<double, 4> constants{0.0, 0.0, 0.0, 0.0};
+    const std::array<const char*, 4> constant_keys{"area", "inertia_1", "inertia_2", "torsion_constant"};
+    bool any_constant = false;
+    for (std::size_t k = 0; k < constant_keys.size(); ++k) {
+      if (const auto value = reader.number(constant_keys[k])) {
+        reader.require(constant_keys[k], *value > 0.0, "a section constant > 0", *value);
+        constants[k] = *value;
+        any_constant = true;
+      }
+    }
+    if (any_constant) section.override_constants(constants[0], constants[1], constants[2], constants[3]);
     section_index[name] = static_cast<int>(scene.model.sections.size());
-    scene.model.sections.push_back(NamedSection{name, SuperellipseSection(a, b, n, shear_factor)});
+    scene.model.sections.push_back(NamedSection{name, section});
   }
 }
 

@@ -1,0 +1,98 @@
+// Independent distance between two convex "section prisms", for verifying the
+// local closest-point problems of the formulations (formulation.md §7: "libccd
+// GJK on the exact convex section prism, dense sampling").
+//
+// Section prism: a straight element whose two end sections have the same
+// rotation R. Its surface (formulation.md §3 with Q_A = Q_B = R) is
+//   Γ(ζ, θ) = x(ζ) + R c(θ),   x(ζ) on the segment [start, end],
+// and the convex body is the segment ⊕ the superelliptical disc
+//   D = { R [x, y, 0]ᵀ : |x/a|ⁿ + |y/b|ⁿ ≤ 1 },  n ≥ 2
+// (lateral surface plus the two flat end caps). The axis end − start need not be
+// along R e3: a sheared prism is still convex.
+//
+// Support function (exact, closed form). For a direction d, let (d1, d2) be its
+// components on R e1, R e2 and g = (a d1, b d2). Maximizing g·(u, v) over
+// |u|ⁿ + |v|ⁿ ≤ 1 is Hölder's inequality with the dual exponent p = n/(n − 1):
+//   h_D(d) = ‖g‖_p,   u = sign(g1) |g1|^(p−1) / ‖g‖_p^(p−1)   (v likewise),
+// the support point is R [a u, b v, 0]ᵀ, and for the prism
+//   s(d) = (start if d·(end − start) ≤ 0, else end) + s_D(d).
+//
+// Distance: FCL's libccd-based GJK (fcl::detail::GJKSignedDistance, a detail API
+// wrapped only in convex_distance.cpp; libccd 2.1 itself has no GJK distance),
+// EPA for the penetration depth when the bodies overlap. For separated bodies the
+// result is bracketed: distance = |point_a − point_b| for points of the two
+// bodies (an upper bound), lower_bound = the width of a separating slab
+//   f(v) = −h_A(v) − h_B(−v)   (unit v; h the support value, ∇f = s_B(−v) − s_A(v)),
+// maximized by ascent on the sphere from GJK's direction (a certificate: the exact
+// distance lies in [lower_bound, distance]; the ascent's support pairs may also
+// lower the upper bound, which GJK already had tight in every tested case).
+//
+// Dense sampling (the brute-force cross-check): sample lateral surface and both
+// caps of each prism on a grid, take the closest pair of samples; optionally
+// zoom in around the best pair. Sampled points lie on the bodies, so the sampled
+// distance is never below the exact one, and exceeds it by at most the sum of the
+// two covering radii of the (first, global) grid.
+//
+// Units: lengths in metres.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "beams/rotation.hpp"
+
+namespace bc {
+
+struct PrismGeometry {
+  Vec3 start = Vec3::Zero();         ///< centre of the first end section [m]
+  Vec3 end = Vec3::UnitZ();          ///< centre of the second end section [m]
+  Mat3 rotation = Mat3::Identity();  ///< section frame → global (e1: a, e2: b)
+  double a = 1.0;                    ///< semi-axis along R e1 [m], > 0
+  double b = 1.0;                    ///< semi-axis along R e2 [m], > 0
+  double n = 2.0;                    ///< exponent, ≥ 2
+};
+
+/// Support point (a u, b v) of the superelliptical disc |x/a|ⁿ + |y/b|ⁿ ≤ 1 in
+/// the in-plane direction (dx, dy); the centre for a zero direction.
+Eigen::Vector2d superellipse_support(double a, double b, double n, double dx, double dy);
+
+/// Boundary point c(θ) = ρ(θ) [a cos θ, b sin θ] with ρ = (|cos θ|ⁿ + |sin θ|ⁿ)^(−1/n).
+Eigen::Vector2d superellipse_boundary(double a, double b, double n, double theta);
+
+/// Support point of the prism in the global direction `direction` (any length > 0).
+Vec3 prism_support(const PrismGeometry& prism, const Vec3& direction);
+
+struct ConvexDistanceResult {
+  bool ok = false;            ///< GJK (or EPA) converged
+  bool separated = false;     ///< the bodies do not overlap
+  double distance = 0.0;      ///< > 0 separated; −(penetration depth) when overlapping [m]
+  double lower_bound = 0.0;   ///< separated only: certified lower bound of the distance [m]
+  Vec3 point_a = Vec3::Zero();  ///< closest (or deepest) point of body A, global
+  Vec3 point_b = Vec3::Zero();  ///< closest (or deepest) point of body B, global
+};
+
+/// Signed distance of two section prisms by GJK / EPA.
+/// @param tolerance  GJK stops when an iteration improves the distance by less
+///                   than this [m]; EPA stops when its bounds are this close
+/// Throws std::invalid_argument for a, b ≤ 0 or n < 2.
+ConvexDistanceResult convex_prism_distance(const PrismGeometry& a, const PrismGeometry& b,
+                                           double tolerance = 1e-13);
+
+struct SampledDistanceResult {
+  double distance = 0.0;         ///< after the zoom-in refinements [m]
+  double coarse_distance = 0.0;  ///< of the global grid [m]
+  double covering_radius_a = 0.0;  ///< every point of A's surface is this close to a global sample [m]
+  double covering_radius_b = 0.0;
+  Vec3 point_a = Vec3::Zero();
+  Vec3 point_b = Vec3::Zero();
+};
+
+/// Brute-force distance between the surfaces (lateral surface and both end caps)
+/// of two section prisms; meaningful for separated prisms.
+/// @param samples      samples around the section; axial and radial counts follow
+///                     from the same spacing. Cost ~ (samples² · length / perimeter)².
+/// @param refinements  zoom-in passes on a grid of ±2 cells around the best pair
+///                     (each with the same sample counts); 0 for none
+SampledDistanceResult dense_sampled_distance(const PrismGeometry& a, const PrismGeometry& b,
+                                             int samples, int refinements = 0);
+
+}  // namespace bc
