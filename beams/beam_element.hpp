@@ -63,6 +63,8 @@ BeamElementState initial_beam_element_state(const std::array<Vec3, NumNodes>& po
 /// Internal forces (and the tangent if `with_tangent`) of one element.
 /// @param positions  current node positions x_i = x⁰_i + u_i, element node order
 /// @param alphas     incremental Rodrigues vectors α_i of the sub-step
+/// @param result     residual ∂Π/∂d [N, N m], energy Π [J] and, only if
+///                   `with_tangent`, tangent ∂²Π/∂d² (otherwise left untouched)
 template <int NumNodes>
 void beam_element_forces(const BeamElementState& state, const SectionStiffness& stiffness,
                          const std::array<Vec3, NumNodes>& positions,
@@ -73,7 +75,8 @@ void beam_element_forces(const BeamElementState& state, const SectionStiffness& 
 template <int NumNodes>
 void commit_beam_element_state(BeamElementState& state, const std::array<Vec3, NumNodes>& alphas);
 
-/// Stress resultants at each Gauss point (material frame) for output and tests.
+/// Strains η and curvatures κ [1/m] at each Gauss point (material frame), as in
+/// beam_element_forces, for output and tests; entries past gauss_count are zero.
 template <int NumNodes>
 void beam_element_strains(const BeamElementState& state, const std::array<Vec3, NumNodes>& positions,
                           const std::array<Vec3, NumNodes>& alphas, std::array<Vec3, 2>& strain,

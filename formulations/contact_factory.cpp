@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "formulations/msms/msms_contact.hpp"
+
 namespace bc {
 
 const std::vector<std::string>& known_formulations() {
@@ -24,7 +26,12 @@ std::unique_ptr<ContactFormulation> make_contact_formulation(const Model& model,
     throw std::invalid_argument("contact penalty must be > 0 for formulation '" +
                                 settings.formulation + "'");
   }
-  (void)model;
+  for (const Beam& beam : model.beams) {
+    if (beam.section < 0) {
+      throw std::invalid_argument("beam '" + beam.name + "' has no section: contact needs one");
+    }
+  }
+  if (settings.formulation == "msms") return std::make_unique<MsmsContact>(model, settings);
   throw std::invalid_argument("contact formulation '" + settings.formulation +
                               "' is not available in this build yet");
 }

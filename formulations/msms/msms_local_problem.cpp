@@ -1,0 +1,442 @@
+// MS-MS local problem (formulation.md §4); the algorithm is described in
+// msms_local_problem.hpp.
+#include "formulations/msms/msms_local_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bc {
+
+namespace {
+
+using Vec4 = Eigen::Vector4d;
+using Mat4 = Eigen::Matrix4d;
+
+constexpr double kMaxZetaStep = 0.5;
+constexpr double kMaxThetaStep = 0.5;     // rad
+constexpr double kZetaEscape = 4.0;       // |ζ| beyond this: the point has left the element
+constexpr double kArmijo = 1e-4;
+constexpr int kMaxBacktracks = 40;
+constexpr double kAntiParallel = 1e-6;    // n_A·n_B ≤ −1 + this: normals anti-parallel
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+enum class PhaseOutcome { converged, intersection, escaped, failed };
+
+struct Context {
+  const BeamSurface& a;
+  const BeamSurface& b;
+  const MsmsLocalOptions& options;
+  double section_size;  // ℓ
+};
+
+double section_size(const BeamSurface& a, const BeamSurface& b) {
+  return std::max({a.section().a(), a.section().b(), b.section().a(), b.section().b()});
+}
+
+Vec4 wrapped(Vec4 c) {
+  c[1] = wrap_angle(c[1]);
+  c[3] = wrap_angle(c[3]);
+  return c;
+}
+
+// D = diag(1/|∂g/∂c_i|).
+Vec4 column_scaling(const MsmsLocalEvaluation& ev) {
+  Vec4 d;
+  for (int i = 0; i < 4; ++i) d[i] = 1.0 / std::max(ev.jacobian.col(i).norm(), 1e-300);
+  return d;
+}
+
+double residual_tolerance(const Context& ctx, const MsmsLocalEvaluation& ev) {
+  return std::max(ctx.options.tolerance * ctx.section_size,
+                  64.0 * kEps * (ev.a.position.norm() + ev.b.position.norm()));
+}
+
+bool residual_converged(const Context& ctx, const MsmsLocalEvaluation& ev) {
+  const Vec4 scaled = column_scaling(ev).cwiseProduct(ev.residual);
+  return scaled.cwiseAbs().maxCoeff() <= residual_tolerance(ctx, ev);
+}
+
+bool finite(const MsmsLocalEvaluation& ev) {
+  return ev.g.allFinite() && ev.jacobian.allFinite() && ev.hessian.allFinite();
+}
+
+bool escaped(const Vec4& c) { return std::abs(c[0]) > kZetaEscape || std::abs(c[2]) > kZetaEscape; }
+
+// Scale a step so that |Δζ| ≤ 0.5 and |Δθ| ≤ 0.5 rad (direction kept).
+Vec4 bounded_step(const Vec4& step) {
+  const double zeta_ratio = std::max(std::abs(step[0]), std::abs(step[2])) / kMaxZetaStep;
+  const double theta_ratio = std::max(std::abs(step[1]), std::abs(step[3])) / kMaxThetaStep;
+  const double ratio = std::max({1.0, zeta_ratio, theta_ratio});
+  return step / ratio;
+}
+
+double objective(const Context& ctx, const Vec4& c) {
+  return 0.5 * (ctx.a.position(c[0], c[1]) - ctx.b.position(c[2], c[3])).squaredNorm();
+}
+
+bool intersecting(const Context& ctx, const MsmsLocalEvaluation& ev) {
+  return ev.g.norm() <= ctx.options.intersection_tolerance * ctx.section_size;
+}
+
+// Move from a saddle of f along the physical direction `direction` (either sign),
+// halving from a step of about ℓ/2 until f decreases. Returns false if it never does.
+bool leave_saddle(const Context& ctx, Vec4& c, const Vec4& direction, double f0) {
+  const Vec4 step = bounded_step(0.5 * ctx.section_size * direction);
+  for (double t = 1.0; t > 1e-6; t *= 0.5) {
+    for (double sign : {1.0, -1.0}) {
+      const Vec4 trial = c + sign * t * step;
+      if (objective(ctx, trial) < f0) {
+        c = wrapped(trial);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// Step 1: safeguarded minimization of f (shifted Newton, step bound, Armijo).
+PhaseOutcome minimize_distance(const Context& ctx, Vec4& c, int& iterations,
+                               MsmsLocalEvaluation& ev) {
+  for (int it = 0;; ++it) {
+    ev = evaluate_msms_local(ctx.a, ctx.b, c);
+    if (!finite(ev)) return PhaseOutcome::failed;
+    if (intersecting(ctx, ev)) return PhaseOutcome::intersection;
+    const Vec4 d = column_scaling(ev);
+    const Mat4 hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
+    const Eigen::LLT<Mat4> llt(hs);
+    const bool positive_definite =
+        llt.info() == Eigen::Success && llt.matrixLLT().diagonal().minCoeff() > 1e-8;
+    if (residual_converged(ctx, ev)) {
+      if (positive_definite) return PhaseOutcome::converged;
+      // A critical point that is not a minimum. With s < 0 and opposed normals it is
+      // the penetrating saddle (accepted); otherwise leave it along the most
+      // negative curvature.
+      const Vec3 normal_a = BeamSurface::outward_normal(ev.a);
+      const bool penetrating_saddle = -ev.g.dot(normal_a) < 0.0 &&
+                                      normal_a.dot(BeamSurface::outward_normal(ev.b)) < 0.0;
+      const Eigen::SelfAdjointEigenSolver<Mat4> eig(hs);
+      if (penetrating_saddle || eig.eigenvalues()[0] >= -1e-10 || it >= ctx.options.max_iterations) {
+        return PhaseOutcome::converged;
+      }
+      if (!leave_saddle(ctx, c, d.cwiseProduct(Vec4(eig.eigenvectors().col(0))), 0.5 * ev.g.squaredNorm())) {
+        return PhaseOutcome::converged;
+      }
+      ++iterations;
+      continue;
+    }
+    if (it >= ctx.options.max_iterations) return PhaseOutcome::failed;
+    if (escaped(c)) return PhaseOutcome::escaped;
+
+    const Vec4 rs = d.cwiseProduct(ev.residual);
+    Vec4 step_scaled;
+    if (positive_definite) {
+      step_scaled = -llt.solve(rs);
+    } else {
+      const Eigen::SelfAdjointEigenSolver<Mat4> eig(hs);
+      const Vec4 lambda = eig.eigenvalues();
+      const double shift = std::max(0.0, -lambda[0]) + 1e-3 * std::max(std::abs(lambda[3]), 1e-12);
+      const Vec4 projected = eig.eigenvectors().transpose() * rs;
+      step_scaled = -eig.eigenvectors() * (projected.array() / (lambda.array() + shift)).matrix();
+    }
+    const Vec4 step = bounded_step(d.cwiseProduct(step_scaled));
+    const double f0 = 0.5 * ev.g.squaredNorm();
+    const double slope = ev.residual.dot(step);
+    double t = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < kMaxBacktracks; ++k, t *= 0.5) {
+      if (objective(ctx, c + t * step) <= f0 + kArmijo * t * slope + 8.0 * kEps * f0) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) return PhaseOutcome::failed;
+    c = wrapped(c + t * step);
+    ++iterations;
+  }
+}
+
+// Step 2a: Newton on r (saddle search by continuation), step bound only.
+PhaseOutcome newton_on_residual(const Context& ctx, Vec4& c, int& iterations, int max_iterations,
+                                MsmsLocalEvaluation& ev) {
+  for (int it = 0;; ++it) {
+    ev = evaluate_msms_local(ctx.a, ctx.b, c);
+    if (!finite(ev)) return PhaseOutcome::failed;
+    if (intersecting(ctx, ev)) return PhaseOutcome::intersection;
+    if (residual_converged(ctx, ev)) return PhaseOutcome::converged;
+    if (it >= max_iterations) return PhaseOutcome::failed;
+    if (escaped(c)) return PhaseOutcome::escaped;
+    const Vec4 d = column_scaling(ev);
+    const Mat4 hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
+    const Vec4 step_scaled = -hs.fullPivLu().solve(d.cwiseProduct(ev.residual));
+    if (!step_scaled.allFinite()) return PhaseOutcome::failed;
+    c = wrapped(c + bounded_step(d.cwiseProduct(step_scaled)));
+    ++iterations;
+  }
+}
+
+// Scaling of the normal-alignment residual: e1, e2 → sines × ℓ, e3, e4 → g·t̂_B.
+Vec4 alignment_scaling(const Context& ctx, const BeamSurface& a, const BeamSurface& b,
+                       const Vec4& c) {
+  const SurfacePoint pa = a.evaluate(c[0], c[1]);
+  const SurfacePoint pb = b.evaluate(c[2], c[3]);
+  return Vec4(ctx.section_size / pa.d_zeta.norm(), ctx.section_size / pa.d_theta.norm(),
+              1.0 / pb.d_zeta.norm(), 1.0 / pb.d_theta.norm());
+}
+
+// Step 2b: Newton with backtracking on the normal-alignment system e(c) = 0.
+PhaseOutcome solve_normal_alignment(const Context& ctx, Vec4& c, int& iterations) {
+  Vec4 e;
+  Mat4 jacobian;
+  for (int it = 0;; ++it) {
+    msms_normal_alignment_system(ctx.a, ctx.b, c, e, jacobian);
+    if (!e.allFinite() || !jacobian.allFinite()) return PhaseOutcome::failed;
+    const Vec4 scaling = alignment_scaling(ctx, ctx.a, ctx.b, c);
+    const double merit = 0.5 * scaling.cwiseProduct(e).squaredNorm();
+    if (scaling.cwiseProduct(e).cwiseAbs().maxCoeff() <= ctx.options.tolerance * ctx.section_size) {
+      return PhaseOutcome::converged;
+    }
+    if (it >= ctx.options.max_iterations) return PhaseOutcome::failed;
+    if (escaped(c)) return PhaseOutcome::escaped;
+    const Vec4 step = bounded_step(-jacobian.fullPivLu().solve(e));
+    if (!step.allFinite()) return PhaseOutcome::failed;
+    double t = 1.0;
+    bool accepted = false;
+    Vec4 e_trial;
+    Mat4 j_trial;
+    for (int k = 0; k < kMaxBacktracks; ++k, t *= 0.5) {
+      msms_normal_alignment_system(ctx.a, ctx.b, c + t * step, e_trial, j_trial);
+      const double trial = 0.5 * scaling.cwiseProduct(e_trial).squaredNorm();
+      if (std::isfinite(trial) && trial <= merit * (1.0 - 2.0 * kArmijo * t) + 8.0 * kEps * merit) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) return PhaseOutcome::failed;
+    c = wrapped(c + t * step);
+    ++iterations;
+  }
+}
+
+// Fill the solution at c (ev: the evaluation at c) and classify it (header comment, step 3).
+void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
+              PhaseOutcome outcome, MsmsLocalSolution& out) {
+  out.c = c;
+  out.point_a = ev.a.position;
+  out.point_b = ev.b.position;
+  out.normal_a = BeamSurface::outward_normal(ev.a);
+  out.normal_b = BeamSurface::outward_normal(ev.b);
+  out.gap = -ev.g.dot(out.normal_a);
+  const double g_norm = ev.g.norm();
+  if (g_norm > 0.0) {
+    out.normal = (out.gap >= 0.0 ? 1.0 : -1.0) * ev.g / g_norm;
+  } else {
+    out.normal = -out.normal_a;
+  }
+  const Vec4 d = column_scaling(ev);
+  const Mat4 hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
+  const Vec4 lambda = Eigen::SelfAdjointEigenSolver<Mat4>(hs, Eigen::EigenvaluesOnly).eigenvalues();
+  out.min_hessian_eigenvalue = lambda[0];
+  const double reference = std::max(g_norm / ctx.section_size, 1e-300);
+  out.near_parallel_measure = lambda.cwiseAbs().minCoeff() / reference;
+
+  const bool all_finite = finite(ev) && out.normal_a.allFinite() && out.normal_b.allFinite() &&
+                          lambda.allFinite();
+  const bool tiny_gap = intersecting(ctx, ev);
+  const bool anti_parallel = out.normal_a.dot(out.normal_b) <= -1.0 + kAntiParallel;
+  const bool converged = outcome == PhaseOutcome::converged || outcome == PhaseOutcome::intersection;
+  const double zeta_limit = 1.0 + ctx.options.zeta_tolerance;
+  if (!all_finite) {
+    out.status = LocalStatus::not_converged;
+  } else if (converged && tiny_gap && !anti_parallel) {
+    out.status = LocalStatus::intersection_root;
+  } else if (!tiny_gap && out.near_parallel_measure <= ctx.options.near_parallel_tolerance) {
+    out.status = LocalStatus::near_parallel;
+  } else if (outcome == PhaseOutcome::escaped) {
+    out.status = LocalStatus::outside_element;
+  } else if (!converged) {
+    out.status = LocalStatus::not_converged;
+  } else if (std::abs(out.c[0]) > zeta_limit || std::abs(out.c[2]) > zeta_limit) {
+    out.status = LocalStatus::outside_element;
+  } else if (out.normal_a.dot(out.normal_b) >= 0.0) {
+    out.status = LocalStatus::normals_not_opposed;
+  } else {
+    out.status = LocalStatus::converged;
+  }
+}
+
+// Step 2b from a list of starts, each polished by Newton on r. Returns true and
+// fills `out` when a root off the intersection curve (or a tangential touch) is found.
+bool saddle_search_from_scratch(const Context& ctx, const Vec4* starts, int start_count,
+                                MsmsLocalSolution& out, int& iterations, MsmsLocalEvaluation& ev) {
+  for (int k = 0; k < start_count; ++k) {
+    Vec4 c = starts[k];
+    if (solve_normal_alignment(ctx, c, iterations) != PhaseOutcome::converged) continue;
+    Vec4 polished = c;
+    const PhaseOutcome polish = newton_on_residual(ctx, polished, iterations, 10, ev);
+    if (polish != PhaseOutcome::converged && polish != PhaseOutcome::intersection) continue;
+    classify(ctx, polished, ev, polish, out);
+    if (out.status == LocalStatus::intersection_root) continue;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+MsmsLocalEvaluation evaluate_msms_local(const BeamSurface& a, const BeamSurface& b,
+                                        const Eigen::Vector4d& c) {
+  MsmsLocalEvaluation ev;
+  ev.a = a.evaluate(c[0], c[1]);
+  ev.b = b.evaluate(c[2], c[3]);
+  ev.g = ev.a.position - ev.b.position;
+  ev.jacobian.col(0) = ev.a.d_zeta;
+  ev.jacobian.col(1) = ev.a.d_theta;
+  ev.jacobian.col(2) = -ev.b.d_zeta;
+  ev.jacobian.col(3) = -ev.b.d_theta;
+  ev.residual = ev.jacobian.transpose() * ev.g;
+  ev.hessian = ev.jacobian.transpose() * ev.jacobian;
+  const double a_zt = ev.g.dot(ev.a.d_zeta_theta);
+  const double b_zt = ev.g.dot(ev.b.d_zeta_theta);
+  ev.hessian(0, 1) += a_zt;
+  ev.hessian(1, 0) += a_zt;
+  ev.hessian(1, 1) += ev.g.dot(ev.a.d_theta_theta);
+  ev.hessian(2, 3) -= b_zt;
+  ev.hessian(3, 2) -= b_zt;
+  ev.hessian(3, 3) -= ev.g.dot(ev.b.d_theta_theta);
+  return ev;
+}
+
+void msms_normal_alignment_system(const BeamSurface& a, const BeamSurface& b,
+                                  const Eigen::Vector4d& c, Eigen::Vector4d& residual,
+                                  Eigen::Matrix4d& jacobian) {
+  const SurfacePoint pa = a.evaluate(c[0], c[1]);
+  const SurfacePoint pb = b.evaluate(c[2], c[3]);
+  const Vec3 g = pa.position - pb.position;
+  const Vec3 m = pb.d_theta.cross(pb.d_zeta);
+  const double m_norm = m.norm();
+  const Vec3 n = m / m_norm;
+  const Mat3 projector = (Mat3::Identity() - n * n.transpose()) / m_norm;
+  const Vec3 dn_dzeta = projector * pb.d_zeta_theta.cross(pb.d_zeta);
+  const Vec3 dn_dtheta =
+      projector * (pb.d_theta_theta.cross(pb.d_zeta) + pb.d_theta.cross(pb.d_zeta_theta));
+
+  residual << pa.d_zeta.dot(n), pa.d_theta.dot(n), g.dot(pb.d_zeta), g.dot(pb.d_theta);
+  jacobian << 0.0, pa.d_zeta_theta.dot(n), pa.d_zeta.dot(dn_dzeta), pa.d_zeta.dot(dn_dtheta),
+      pa.d_zeta_theta.dot(n), pa.d_theta_theta.dot(n), pa.d_theta.dot(dn_dzeta),
+      pa.d_theta.dot(dn_dtheta),
+      pa.d_zeta.dot(pb.d_zeta), pa.d_theta.dot(pb.d_zeta), -pb.d_zeta.squaredNorm(),
+      -pb.d_theta.dot(pb.d_zeta) + g.dot(pb.d_zeta_theta),
+      pa.d_zeta.dot(pb.d_theta), pa.d_theta.dot(pb.d_theta),
+      -pb.d_zeta.dot(pb.d_theta) + g.dot(pb.d_zeta_theta),
+      -pb.d_theta.squaredNorm() + g.dot(pb.d_theta_theta);
+}
+
+namespace {
+
+// θ of the superellipse point whose outward normal is along (dx, dy) (section frame):
+// the normal ∝ (sgn x |x|ⁿ⁻¹/aⁿ, sgn y |y|ⁿ⁻¹/bⁿ), and θ = atan2(y/b, x/a).
+double support_angle(const SuperellipseSection& section, double dx, double dy) {
+  const double p = 1.0 / (section.n() - 1.0);
+  const double x = std::copysign(std::pow(section.a() * std::abs(dx), p), dx);
+  const double y = std::copysign(std::pow(section.b() * std::abs(dy), p), dy);
+  return wrap_angle(std::atan2(y, x));
+}
+
+double clamp_unit(double v) { return std::clamp(v, -1.0, 1.0); }
+
+}  // namespace
+
+Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b) {
+  const Vec3 mid_a = 0.5 * (a.position[0] + a.position[1]);
+  const Vec3 half_a = 0.5 * (a.position[1] - a.position[0]);
+  const Vec3 mid_b = 0.5 * (b.position[0] + b.position[1]);
+  const Vec3 half_b = 0.5 * (b.position[1] - b.position[0]);
+  // Minimize |w0 + s h_A − t h_B|² over s, t ∈ [−1, 1].
+  const Vec3 w0 = mid_a - mid_b;
+  const double aa = half_a.squaredNorm();
+  const double ab = half_a.dot(half_b);
+  const double bb = half_b.squaredNorm();
+  const double da = half_a.dot(w0);
+  const double db = half_b.dot(w0);
+  const double denominator = aa * bb - ab * ab;
+  double s = 0.0;
+  double t = 0.0;
+  if (denominator > 1e-12 * aa * bb) {
+    s = clamp_unit((ab * db - bb * da) / denominator);
+    t = (ab * s + db) / bb;
+    if (t < -1.0 || t > 1.0) {
+      t = clamp_unit(t);
+      s = clamp_unit((ab * t - da) / aa);
+    }
+  } else {
+    // Parallel chords: middle of the overlap of B's projection onto A.
+    const double s1 = (-da - ab) / aa;
+    const double s2 = (-da + ab) / aa;
+    const double lo = std::max(-1.0, std::min(s1, s2));
+    const double hi = std::min(1.0, std::max(s1, s2));
+    s = lo <= hi ? 0.5 * (lo + hi) : (std::max(s1, s2) < -1.0 ? -1.0 : 1.0);
+    t = clamp_unit((ab * s + db) / bb);
+  }
+  const Vec3 point_a = mid_a + s * half_a;
+  const Vec3 point_b = mid_b + t * half_b;
+  Vec3 direction = point_b - point_a;
+  const double size = std::max({a.section->a(), a.section->b(), b.section->a(), b.section->b()});
+  if (direction.norm() <= 1e-9 * size) {
+    direction = half_a.cross(half_b);
+    if (direction.norm() <= 1e-12 * std::sqrt(aa * bb)) {
+      direction = half_a.unitOrthogonal();
+    }
+  }
+  const BeamSurface surface_a(a);
+  const BeamSurface surface_b(b);
+  const Mat3 frame_a = surface_a.interpolated_frame(s);
+  const Mat3 frame_b = surface_b.interpolated_frame(t);
+  const double theta_a =
+      support_angle(*a.section, frame_a.col(0).dot(direction), frame_a.col(1).dot(direction));
+  const double theta_b =
+      support_angle(*b.section, -frame_b.col(0).dot(direction), -frame_b.col(1).dot(direction));
+  return Eigen::Vector4d(s, theta_a, t, theta_b);
+}
+
+MsmsLocalSolution solve_msms_local_problem(const ElementSurfaceNodes& a,
+                                           const ElementSurfaceNodes& b,
+                                           const Eigen::Vector4d& start, bool was_penetrating,
+                                           const MsmsLocalOptions& options) {
+  return solve_msms_local_problem(BeamSurface(a), BeamSurface(b), start, was_penetrating, options);
+}
+
+MsmsLocalSolution solve_msms_local_problem(const BeamSurface& a, const BeamSurface& b,
+                                           const Eigen::Vector4d& start, bool was_penetrating,
+                                           const MsmsLocalOptions& options,
+                                           MsmsLocalEvaluation* final_evaluation) {
+  const Context ctx{a, b, options, section_size(a, b)};
+  MsmsLocalSolution out;
+  MsmsLocalEvaluation local_ev;
+  MsmsLocalEvaluation& ev = final_evaluation != nullptr ? *final_evaluation : local_ev;
+  int iterations = 0;
+  const Vec4 first = wrapped(start);
+  Vec4 c = first;
+  const PhaseOutcome outcome = was_penetrating
+                                   ? newton_on_residual(ctx, c, iterations, options.max_iterations, ev)
+                                   : minimize_distance(ctx, c, iterations, ev);
+  if (outcome == PhaseOutcome::converged) {
+    classify(ctx, c, ev, outcome, out);
+    out.iterations = iterations;
+    return out;
+  }
+  if (outcome == PhaseOutcome::intersection || was_penetrating) {
+    const Vec4 starts[2] = {first, wrapped(msms_initial_guess(a.nodes(), b.nodes()))};
+    const int start_count = (starts[1] - first).cwiseAbs().maxCoeff() > 1e-12 ? 2 : 1;
+    if (saddle_search_from_scratch(ctx, starts, start_count, out, iterations, ev)) {
+      out.iterations = iterations;
+      return out;
+    }
+  }
+  ev = evaluate_msms_local(a, b, c);
+  classify(ctx, c, ev, outcome, out);
+  out.iterations = iterations;
+  return out;
+}
+
+}  // namespace bc

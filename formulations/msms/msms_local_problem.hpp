@@ -1,0 +1,133 @@
+// MS-MS local problem: the contact points of two element surfaces (formulation.md §4).
+//
+// Unknowns c = [ζ_A, θ_A, ζ_B, θ_B] at fixed element DOFs:
+//   g = Γ_A(ζ_A, θ_A) − Γ_B(ζ_B, θ_B),   f = ½ g·g
+//   r = ∂f/∂c = Gᵀ g,   G = [Γ_A,ζ  Γ_A,θ  −Γ_B,ζ  −Γ_B,θ]                     (3×4)
+//   H = ∂²f/∂c² = Gᵀ G + Σ_k g_k ∂²g_k/∂c²                                      (4×4)
+// At a solution: n_A = outward normal of A at c_A, signed gap s = −g·n_A,
+// `normal` = unit vector with g = s · normal (= g/|g| when apart): it points from
+// B towards A, i.e. along the contact force on A.
+//
+// Scaling. ℓ = largest semi-axis of the two sections ("section size"). All
+// Newton systems are solved in column-scaled form: D = diag(1/|∂g/∂c_i|), so the
+// scaled residual D r = [g·t̂_i] has units of length and D H D is dimensionless.
+// Convergence: max_i |g·t̂_i| ≤ tolerance·ℓ (plus a round-off floor of
+// 64 ε (|Γ_A| + |Γ_B|)).
+//
+// Root selection (what is implemented):
+//  1. was_penetrating == false → safeguarded minimization of f from `start`:
+//     Newton steps on D H D, shifted by (−λ_min + 1e-3·λ_max) when the Cholesky
+//     factorization fails (indefinite H), each step scaled so |Δζ| ≤ 0.5 and
+//     |Δθ| ≤ 0.5 rad, then an Armijo backtracking line search on f. It reaches a
+//     minimum (the separated contact; the distant saddle of flat faces is avoided
+//     because every accepted step decreases f). A converged point whose H is not
+//     positive definite is accepted when s < 0 and n_A·n_B < 0 (the penetrating
+//     saddle, e.g. when the start is already on it); otherwise the iteration leaves it along the
+//     eigenvector of the most negative eigenvalue. If |g| drops below
+//     intersection_tolerance·ℓ the surfaces intersect (f → 0 on an intersection
+//     curve): go to 2b.
+//  2. A penetrating pair: the wanted root is a saddle of f.
+//     a. was_penetrating == true → Newton on r (unshifted H, same step bound, no
+//        line search) from `start` (continuation from the last converged point).
+//        If it ends on g ≈ 0 or does not converge → 2b.
+//     b. "Normal-alignment" system (works from scratch, no history): solve
+//          e(c) = [Γ_A,ζ·n_B, Γ_A,θ·n_B, g·Γ_B,ζ, g·Γ_B,θ] = 0
+//        by Newton with backtracking on ½|S e|² (S: fixed scaling per iteration).
+//        Its roots are exactly the critical points of f with n_A ∥ n_B and g ∥ n_B;
+//        points of an intersection curve (g = 0, normals not parallel) are NOT
+//        roots, so it cannot slide into them. Tried from `start`, then from
+//        msms_initial_guess; the root found is polished by Newton on r.
+//  3. Classification of the final point (first match wins):
+//        not_converged       iteration cap, non-finite values, or no root found
+//        intersection_root   |g| ≤ intersection_tolerance·ℓ and the normals are not
+//                            anti-parallel (n_A·n_B > −1 + 1e-6)
+//        near_parallel       min |eig(D H D)| ≤ near_parallel_tolerance · |g|/ℓ
+//                            (also reported instead of not_converged when the last
+//                            iterate satisfies it). Rationale: at every critical
+//                            point the columns of G are ⟂ g, so GᵀG has rank ≤ 2 and
+//                            the two remaining eigenvalues of D H D come from the
+//                            curvature term, O(|g|·curvature). They vanish for
+//                            parallel straight axes (axial shift); comparing them with
+//                            the largest eigenvalue (O(1)) would flag every small
+//                            gap. Exactly flat-to-flat contacts (n > 2 at θ = kπ/2
+//                            on both) are also singular and are reported here.
+//        outside_element     |ζ_A| or |ζ_B| > 1 + zeta_tolerance
+//        normals_not_opposed n_A·n_B ≥ 0
+//        converged           otherwise (contact active when additionally s < 0)
+//
+// Penetrating pair from scratch (no history): start = msms_initial_guess (closest
+// points of the two chords, θ of the support points facing each other),
+// was_penetrating = false. Step 1 detects f → 0 and step 2b finds the saddle with
+// anti-parallel normals; the sign of s = −g·n_A then tells penetration (s < 0).
+// When the two chords intersect the direction between them is undefined: the
+// guess then uses t_A × t_B (the sign is a convention: for a pair that
+// is penetrating that deep, only its history can tell the side).
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "formulations/contact_formulation.hpp"
+#include "formulations/msms/beam_surface.hpp"
+
+namespace bc {
+
+struct MsmsLocalOptions {
+  double tolerance = 1e-12;               ///< on |g·t̂_i|, relative to the section size ℓ
+  int max_iterations = 50;                ///< per phase (minimization / saddle search)
+  double intersection_tolerance = 1e-9;   ///< |g| below this × ℓ: on an intersection curve
+  double near_parallel_tolerance = 1e-6;  ///< see the header comment (dimensionless)
+  double zeta_tolerance = 1e-10;          ///< |ζ| ≤ 1 + this counts as inside the element
+};
+
+struct MsmsLocalSolution {
+  Eigen::Vector4d c = Eigen::Vector4d::Zero();  ///< [ζ_A, θ_A, ζ_B, θ_B], θ in [0, 2π)
+  LocalStatus status = LocalStatus::not_converged;
+  int iterations = 0;          ///< Newton iterations of all phases together
+  double gap = 0.0;            ///< signed gap s = −g·n_A [m], negative in penetration
+  Vec3 normal = Vec3::Zero();  ///< unit, g = s·normal: from B towards A (force direction on A)
+  Vec3 point_a = Vec3::Zero(), point_b = Vec3::Zero();  ///< Γ_A(c_A), Γ_B(c_B) [m]
+  Vec3 normal_a = Vec3::Zero(), normal_b = Vec3::Zero();  ///< outward unit normals at the points
+  double min_hessian_eigenvalue = 0.0;  ///< smallest (signed) eigenvalue of D H D (dimensionless)
+  double near_parallel_measure = 0.0;   ///< min |eig(D H D)| / (|g|/ℓ)
+};
+
+/// Values and derivatives of the local problem at one c.
+struct MsmsLocalEvaluation {
+  SurfacePoint a, b;
+  Vec3 g;                                  ///< Γ_A − Γ_B [m]
+  Eigen::Matrix<double, 3, 4> jacobian;    ///< G = ∂g/∂c [m]
+  Eigen::Vector4d residual;                ///< r = Gᵀ g [m²]
+  Eigen::Matrix4d hessian;                 ///< H [m²]
+};
+
+/// Evaluate g, G, r, H at c.
+MsmsLocalEvaluation evaluate_msms_local(const BeamSurface& a, const BeamSurface& b,
+                                        const Eigen::Vector4d& c);
+
+/// Normal-alignment residual e(c) of step 2b and its Jacobian ∂e/∂c (exposed for tests).
+void msms_normal_alignment_system(const BeamSurface& a, const BeamSurface& b,
+                                  const Eigen::Vector4d& c, Eigen::Vector4d& residual,
+                                  Eigen::Matrix4d& jacobian);
+
+/// Start for a pair without history: closest points of the two element chords
+/// (segments node 1 → node 2, clamped to ζ ∈ [−1, 1]; parallel chords: middle of
+/// the overlap), and for each element the θ whose outward section normal points,
+/// in that element's interpolated frame at ζ, towards the other chord point.
+Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b);
+
+/// Solve and classify the local problem (see the header comment for the algorithm).
+/// @param start            initial c (last converged c of the pair, or msms_initial_guess)
+/// @param was_penetrating  the pair was penetrating (s < 0) at its last converged state
+MsmsLocalSolution solve_msms_local_problem(const ElementSurfaceNodes& a,
+                                           const ElementSurfaceNodes& b,
+                                           const Eigen::Vector4d& start, bool was_penetrating,
+                                           const MsmsLocalOptions& options = {});
+
+/// Same, on surfaces already built. If `final_evaluation` is non-null it receives
+/// the evaluation at the returned c (used by the pair kernel to avoid re-evaluating).
+MsmsLocalSolution solve_msms_local_problem(const BeamSurface& a, const BeamSurface& b,
+                                           const Eigen::Vector4d& start, bool was_penetrating,
+                                           const MsmsLocalOptions& options = {},
+                                           MsmsLocalEvaluation* final_evaluation = nullptr);
+
+}  // namespace bc

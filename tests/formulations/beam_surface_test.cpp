@@ -1,0 +1,262 @@
+// Element surface of the MS-MS contact (formulations/msms/beam_surface.hpp):
+// every derivative against central finite differences on random deformed poses
+// for n = 2, 2.5, 3, 6 and several semi-axes, and the outward normal's sign.
+#include "formulations/msms/beam_surface.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <vector>
+
+namespace bc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct SectionCase {
+  double a, b, n;
+};
+
+const std::vector<SectionCase>& section_cases() {
+  static const std::vector<SectionCase> cases = {
+      {0.2, 0.1, 2.0}, {0.2, 0.1, 2.5}, {0.2, 0.1, 3.0}, {0.2, 0.1, 6.0},
+      {0.05, 0.08, 2.0}, {0.05, 0.08, 2.5}, {0.05, 0.08, 3.0}, {0.05, 0.08, 6.0},
+      {0.1, 0.1, 3.0}};
+  return cases;
+}
+
+Vec3 random_vector(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  return scale * Vec3(u(rng), u(rng), u(rng));
+}
+
+// Random deformed pose of an element about 1 m long: random node positions near a
+// random axis, random converged rotations Q⁰ and increments |α| ≤ ~0.5.
+ElementSurfaceNodes random_nodes(std::mt19937& rng, const SuperellipseSection& section) {
+  ElementSurfaceNodes nodes;
+  const Vec3 start = random_vector(rng, 1.0);
+  const Mat3 frame = rotation_from_vector(random_vector(rng, kPi));
+  nodes.position[0] = start;
+  nodes.position[1] = start + frame.col(2) + random_vector(rng, 0.1);
+  for (int i = 0; i < 2; ++i) {
+    nodes.rotation_converged[i] = rotation_from_vector(random_vector(rng, 0.2)) * frame;
+    nodes.alpha[i] = random_vector(rng, 0.3);
+  }
+  nodes.section = &section;
+  return nodes;
+}
+
+double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+
+// max |analytic − fd| relative to max(|analytic|, floor).
+double relative_error(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& fd, double floor) {
+  return max_abs(analytic - fd) / std::max(max_abs(analytic), floor);
+}
+
+// Node-DOF perturbation k ∈ [0, 12) of d_e = [u_1, α_1, u_2, α_2].
+ElementSurfaceNodes perturbed(const ElementSurfaceNodes& nodes, int k, double h) {
+  ElementSurfaceNodes p = nodes;
+  const int node = k / 6;
+  const int local = k % 6;
+  if (local < 3) {
+    p.position[node][local] += h;
+  } else {
+    p.alpha[node][local - 3] += h;
+  }
+  return p;
+}
+
+class BeamSurfaceTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sections_ = new std::vector<std::unique_ptr<SuperellipseSection>>();
+    for (const SectionCase& s : section_cases()) {
+      sections_->push_back(std::make_unique<SuperellipseSection>(s.a, s.b, s.n));
+    }
+  }
+  static void TearDownTestSuite() {
+    delete sections_;
+    sections_ = nullptr;
+  }
+  static std::vector<std::unique_ptr<SuperellipseSection>>* sections_;
+};
+
+std::vector<std::unique_ptr<SuperellipseSection>>* BeamSurfaceTest::sections_ = nullptr;
+
+constexpr double kTolerance = 1e-6;
+constexpr int kPosesPerSection = 6;
+
+TEST_F(BeamSurfaceTest, ConvectiveDerivativesMatchFiniteDifferences) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> zeta_dist(-1.2, 1.2);
+  std::uniform_real_distribution<double> theta_dist(0.0, 2.0 * kPi);
+  const double h = 1e-6;
+  for (const auto& section : *sections_) {
+    for (int pose = 0; pose < kPosesPerSection; ++pose) {
+      const BeamSurface surface(random_nodes(rng, *section));
+      const double zeta = zeta_dist(rng);
+      const double theta = theta_dist(rng);
+      const SurfacePoint p = surface.evaluate(zeta, theta);
+      EXPECT_LT((p.position - surface.position(zeta, theta)).norm(), 1e-15);
+
+      const SurfacePoint zp = surface.evaluate(zeta + h, theta);
+      const SurfacePoint zm = surface.evaluate(zeta - h, theta);
+      const SurfacePoint tp = surface.evaluate(zeta, theta + h);
+      const SurfacePoint tm = surface.evaluate(zeta, theta - h);
+      const double scale = section->a() + section->b();
+      EXPECT_LT(relative_error(p.d_zeta, (zp.position - zm.position) / (2 * h), scale), kTolerance);
+      EXPECT_LT(relative_error(p.d_theta, (tp.position - tm.position) / (2 * h), scale), kTolerance);
+      EXPECT_LT(relative_error(p.d_zeta_theta, (tp.d_zeta - tm.d_zeta) / (2 * h), scale), kTolerance);
+      EXPECT_LT(relative_error(p.d_zeta_theta, (zp.d_theta - zm.d_theta) / (2 * h), scale), kTolerance);
+      EXPECT_LT(relative_error(p.d_theta_theta, (tp.d_theta - tm.d_theta) / (2 * h), scale), kTolerance);
+      EXPECT_LT(((zp.d_zeta - zm.d_zeta) / (2 * h)).norm(), 1e-8);  // Γ,ζζ = 0
+    }
+  }
+}
+
+TEST_F(BeamSurfaceTest, DofJacobianMatchesFiniteDifferences) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> zeta_dist(-1.0, 1.0);
+  std::uniform_real_distribution<double> theta_dist(0.0, 2.0 * kPi);
+  const double h = 1e-6;
+  for (const auto& section : *sections_) {
+    for (int pose = 0; pose < kPosesPerSection; ++pose) {
+      const ElementSurfaceNodes nodes = random_nodes(rng, *section);
+      const BeamSurface surface(nodes);
+      const double zeta = zeta_dist(rng);
+      const double theta = theta_dist(rng);
+      const Matrix3x12 analytic = surface.dof_jacobian(surface.evaluate(zeta, theta));
+      Matrix3x12 fd;
+      for (int k = 0; k < 12; ++k) {
+        const Vec3 plus = BeamSurface(perturbed(nodes, k, h)).position(zeta, theta);
+        const Vec3 minus = BeamSurface(perturbed(nodes, k, -h)).position(zeta, theta);
+        fd.col(k) = (plus - minus) / (2 * h);
+      }
+      EXPECT_LT(relative_error(analytic, fd, 1.0), kTolerance);
+      // The α blocks are −N_i skew(R_i c) Ξ(α_i) (formulation.md §5).
+      const SectionPoint c = section->point(theta);
+      const double n1 = 0.5 * (1 - zeta);
+      const Mat3 expected = -n1 * skew(surface.rotation(0) * c.c) * rodrigues_xi(nodes.alpha[0]);
+      EXPECT_LT((analytic.block<3, 3>(0, 3) - expected).norm(), 1e-14);
+      const Mat3 from_rotation_hpp =
+          n1 * rotated_vector_jacobian(nodes.alpha[0], nodes.rotation_converged[0] * c.c);
+      EXPECT_LT((analytic.block<3, 3>(0, 3) - from_rotation_hpp).norm(), 1e-14);
+    }
+  }
+}
+
+TEST_F(BeamSurfaceTest, ContractedDofHessianMatchesFiniteDifferences) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> zeta_dist(-1.0, 1.0);
+  std::uniform_real_distribution<double> theta_dist(0.0, 2.0 * kPi);
+  const double h = 1e-6;
+  for (const auto& section : *sections_) {
+    for (int pose = 0; pose < kPosesPerSection; ++pose) {
+      const ElementSurfaceNodes nodes = random_nodes(rng, *section);
+      const BeamSurface surface(nodes);
+      const double zeta = zeta_dist(rng);
+      const double theta = theta_dist(rng);
+      const Vec3 w = random_vector(rng, 1.0);
+      const Matrix12 analytic = surface.contracted_dof_hessian(surface.evaluate(zeta, theta), w);
+      EXPECT_LT((analytic - analytic.transpose()).norm(), 1e-14);
+      Matrix12 fd;
+      for (int k = 0; k < 12; ++k) {
+        const BeamSurface plus(perturbed(nodes, k, h));
+        const BeamSurface minus(perturbed(nodes, k, -h));
+        const Eigen::Matrix<double, 1, 12> gp = w.transpose() * plus.dof_jacobian(plus.evaluate(zeta, theta));
+        const Eigen::Matrix<double, 1, 12> gm = w.transpose() * minus.dof_jacobian(minus.evaluate(zeta, theta));
+        fd.col(k) = ((gp - gm) / (2 * h)).transpose();
+      }
+      EXPECT_LT(relative_error(analytic, fd, 0.1), kTolerance);
+    }
+  }
+}
+
+TEST_F(BeamSurfaceTest, ContractedMixedHessianMatchesFiniteDifferences) {
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> zeta_dist(-1.0, 1.0);
+  std::uniform_real_distribution<double> theta_dist(0.0, 2.0 * kPi);
+  const double h = 1e-6;
+  for (const auto& section : *sections_) {
+    for (int pose = 0; pose < kPosesPerSection; ++pose) {
+      const BeamSurface surface(random_nodes(rng, *section));
+      const double zeta = zeta_dist(rng);
+      const double theta = theta_dist(rng);
+      const Vec3 w = random_vector(rng, 1.0);
+      const Matrix2x12 analytic = surface.contracted_mixed_hessian(surface.evaluate(zeta, theta), w);
+      Matrix2x12 fd;
+      fd.row(0) = w.transpose() *
+                  (surface.dof_jacobian(surface.evaluate(zeta + h, theta)) -
+                   surface.dof_jacobian(surface.evaluate(zeta - h, theta))) / (2 * h);
+      fd.row(1) = w.transpose() *
+                  (surface.dof_jacobian(surface.evaluate(zeta, theta + h)) -
+                   surface.dof_jacobian(surface.evaluate(zeta, theta - h))) / (2 * h);
+      EXPECT_LT(relative_error(analytic, fd, 0.1), kTolerance);
+      // Cross-check row 1 against ∂/∂d of w·Γ,θ (the other order of differentiation).
+      const ElementSurfaceNodes& nodes = surface.nodes();
+      for (int k = 0; k < 12; ++k) {
+        const double plus = w.dot(BeamSurface(perturbed(nodes, k, h)).evaluate(zeta, theta).d_theta);
+        const double minus = w.dot(BeamSurface(perturbed(nodes, k, -h)).evaluate(zeta, theta).d_theta);
+        EXPECT_NEAR(analytic(1, k), (plus - minus) / (2 * h), kTolerance * std::max(1.0, max_abs(analytic)));
+      }
+    }
+  }
+}
+
+TEST_F(BeamSurfaceTest, OutwardNormalPointsAwayFromTheAxis) {
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> zeta_dist(-1.0, 1.0);
+  for (const auto& section : *sections_) {
+    for (int pose = 0; pose < kPosesPerSection; ++pose) {
+      const ElementSurfaceNodes nodes = random_nodes(rng, *section);
+      const BeamSurface surface(nodes);
+      for (int k = 0; k < 16; ++k) {
+        const double theta = 2.0 * kPi * (k + 0.3) / 16.0;
+        const SurfacePoint p = surface.evaluate(zeta_dist(rng), theta);
+        const Vec3 normal = BeamSurface::outward_normal(p);
+        EXPECT_NEAR(normal.norm(), 1.0, 1e-14);
+        EXPECT_GT(normal.dot(p.position - p.axis_point), 0.0);
+        EXPECT_NEAR(normal.dot(p.d_theta), 0.0, 1e-13);
+        EXPECT_NEAR(normal.dot(p.d_zeta), 0.0, 1e-13);
+      }
+    }
+  }
+}
+
+TEST(BeamSurfaceExactTest, UndeformedEllipticBeamHasAnalyticPointAndNormal) {
+  // Beam along global y; Q⁰ has columns (z, x, y): section e1 (semi-axis a) = global z,
+  // e2 (semi-axis b) = global x, axis e3 = global y.
+  const SuperellipseSection section(0.2, 0.1, 2.0);
+  Mat3 frame;
+  frame.col(0) = Vec3::UnitZ();
+  frame.col(1) = Vec3::UnitX();
+  frame.col(2) = Vec3::UnitY();
+  ASSERT_NEAR(frame.determinant(), 1.0, 1e-15);
+  ElementSurfaceNodes nodes;
+  nodes.position = {Vec3(0.0, -1.0, 0.0), Vec3(0.0, 1.0, 0.0)};
+  nodes.rotation_converged = {frame, frame};
+  nodes.alpha = {Vec3::Zero(), Vec3::Zero()};
+  nodes.section = &section;
+  const BeamSurface surface(nodes);
+  const double theta = 0.7;
+  const SurfacePoint p = surface.evaluate(0.25, theta);
+  // Ellipse x_l = a cos θ, y_l = b sin θ (ρ = 1 for n = 2) → global (y_l, 0.25, x_l).
+  EXPECT_NEAR((p.position - Vec3(0.1 * std::sin(theta), 0.25, 0.2 * std::cos(theta))).norm(), 0.0, 1e-15);
+  // Outward normal of the ellipse ∝ (x_l/a², y_l/b²).
+  const Vec3 expected = Vec3(std::sin(theta) / 0.1, 0.0, std::cos(theta) / 0.2).normalized();
+  EXPECT_NEAR((BeamSurface::outward_normal(p) - expected).norm(), 0.0, 1e-14);
+}
+
+TEST(BeamSurfaceExactTest, WrapAngle) {
+  EXPECT_NEAR(wrap_angle(-0.5), 2 * kPi - 0.5, 1e-15);
+  EXPECT_NEAR(wrap_angle(7.0), 7.0 - 2 * kPi, 1e-15);
+  EXPECT_EQ(wrap_angle(0.0), 0.0);
+  EXPECT_LT(wrap_angle(-1e-18), 2 * kPi);
+  EXPECT_GE(wrap_angle(-1e-18), 0.0);
+}
+
+}  // namespace
+}  // namespace bc

@@ -1,0 +1,265 @@
+// MS-MS penalty pair kernel (formulations/msms/msms_pair_kernel.hpp): residual
+// against finite differences of W(d) with c* re-solved at every perturbed d,
+// tangent against finite differences of the residual, symmetry, A/B swap,
+// equilibrium of the nodal forces, the paper's case-1 force, inactive pairs.
+#include "formulations/msms/msms_pair_kernel.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <vector>
+
+namespace bc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kPenalty = 1e5;
+
+ElementSurfaceNodes straight_element(const Vec3& p1, const Vec3& p2, const Vec3& e1_hint,
+                                     double twist, const SuperellipseSection& section) {
+  const Vec3 e3 = (p2 - p1).normalized();
+  const Vec3 e1 = (e1_hint - e1_hint.dot(e3) * e3).normalized();
+  Mat3 frame;
+  frame.col(0) = e1;
+  frame.col(1) = e3.cross(e1);
+  frame.col(2) = e3;
+  frame = rotation_about_axis(e3, twist) * frame;
+  ElementSurfaceNodes nodes;
+  nodes.position = {p1, p2};
+  nodes.rotation_converged = {frame, frame};
+  nodes.alpha = {Vec3::Zero(), Vec3::Zero()};
+  nodes.section = &section;
+  return nodes;
+}
+
+Vec3 random_vector(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  return scale * Vec3(u(rng), u(rng), u(rng));
+}
+
+struct Pair {
+  ElementSurfaceNodes a, b;
+};
+
+// A along x, B crossing above at a random angle, penetrating by about `depth`,
+// then deformed: random node offsets, random Q⁰ perturbations and α increments.
+Pair random_penetrating_pair(std::mt19937& rng, const SuperellipseSection& sa,
+                             const SuperellipseSection& sb, double depth) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double angle = 0.5 * kPi + 0.8 * u(rng);
+  const Vec3 tb(std::cos(angle), std::sin(angle), 0.0);
+  const Vec3 top(0.0, 0.0, sa.b() + sb.b() - depth);
+  const double za = 0.5 * u(rng);
+  const double zb = 0.5 * u(rng);
+  Pair pair;
+  pair.a = straight_element(-(1.0 + za) * Vec3::UnitX(), (1.0 - za) * Vec3::UnitX(), Vec3::UnitY(),
+                            0.2 * u(rng), sa);
+  pair.b = straight_element(top - (1.0 + zb) * tb, top + (1.0 - zb) * tb, Vec3::UnitZ().cross(tb),
+                            0.2 * u(rng), sb);
+  for (ElementSurfaceNodes* e : {&pair.a, &pair.b}) {
+    for (int i = 0; i < 2; ++i) {
+      e->position[i] += random_vector(rng, 0.005);
+      e->rotation_converged[i] = rotation_from_vector(random_vector(rng, 0.05)) * e->rotation_converged[i];
+      e->alpha[i] = random_vector(rng, 0.06);
+    }
+  }
+  return pair;
+}
+
+// Perturb DOF k ∈ [0, 24) of the pair.
+Pair perturbed(const Pair& pair, int k, double h) {
+  Pair p = pair;
+  ElementSurfaceNodes& e = k < 12 ? p.a : p.b;
+  const int node = (k % 12) / 6;
+  const int local = k % 6;
+  if (local < 3) {
+    e.position[node][local] += h;
+  } else {
+    e.alpha[node][local - 3] += h;
+  }
+  return p;
+}
+
+class MsmsPairKernelTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sections_ = new std::vector<std::unique_ptr<SuperellipseSection>>();
+    sections_->push_back(std::make_unique<SuperellipseSection>(0.2, 0.1, 2.0));
+    sections_->push_back(std::make_unique<SuperellipseSection>(0.1, 0.1, 2.0));
+    sections_->push_back(std::make_unique<SuperellipseSection>(0.15, 0.1, 2.5));
+    sections_->push_back(std::make_unique<SuperellipseSection>(0.12, 0.08, 3.0));
+    sections_->push_back(std::make_unique<SuperellipseSection>(0.1, 0.12, 6.0));
+  }
+  static void TearDownTestSuite() {
+    delete sections_;
+    sections_ = nullptr;
+  }
+  static const SuperellipseSection& section(int i) { return *(*sections_)[static_cast<std::size_t>(i) % sections_->size()]; }
+  static std::vector<std::unique_ptr<SuperellipseSection>>* sections_;
+};
+
+std::vector<std::unique_ptr<SuperellipseSection>>* MsmsPairKernelTest::sections_ = nullptr;
+
+MsmsPairResult kernel(const Pair& pair, const Eigen::Vector4d& start, bool was_penetrating) {
+  MsmsPairResult result;
+  msms_pair_kernel(pair.a, pair.b, kPenalty, start, was_penetrating, MsmsLocalOptions{}, true, result);
+  return result;
+}
+
+double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+
+TEST_F(MsmsPairKernelTest, ResidualAndTangentMatchFiniteDifferences) {
+  std::mt19937 rng(31);
+  const double h = 1e-6;
+  double worst_residual = 0.0;
+  double worst_tangent = 0.0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Pair pair = random_penetrating_pair(rng, section(trial), section(trial + 2), 0.03);
+    const MsmsPairResult base = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
+    ASSERT_TRUE(base.active) << "trial " << trial << " status " << static_cast<int>(base.local.status);
+    MsmsPairVector fd_residual;
+    MsmsPairMatrix fd_tangent;
+    for (int k = 0; k < kMsmsPairDofs; ++k) {
+      const MsmsPairResult plus = kernel(perturbed(pair, k, h), base.local.c, true);
+      const MsmsPairResult minus = kernel(perturbed(pair, k, -h), base.local.c, true);
+      ASSERT_TRUE(plus.active && minus.active);
+      fd_residual[k] = (plus.energy - minus.energy) / (2 * h);
+      fd_tangent.col(k) = (plus.residual - minus.residual) / (2 * h);
+    }
+    const double residual_error = max_abs(base.residual - fd_residual) / max_abs(base.residual);
+    const double tangent_error = max_abs(base.tangent - fd_tangent) / max_abs(base.tangent);
+    worst_residual = std::max(worst_residual, residual_error);
+    worst_tangent = std::max(worst_tangent, tangent_error);
+    EXPECT_LT(residual_error, 1e-6) << "trial " << trial;
+    EXPECT_LT(tangent_error, 1e-6) << "trial " << trial;
+    EXPECT_LT(max_abs(base.tangent - base.tangent.transpose()) / max_abs(base.tangent), 1e-10);
+  }
+  std::ostringstream summary;
+  summary << std::scientific << worst_residual << " " << worst_tangent;
+  RecordProperty("worst_residual_and_tangent_fd_errors", summary.str());
+}
+
+TEST_F(MsmsPairKernelTest, TangentWithoutSensitivityIsWrong) {
+  // The −F_dc H⁻¹ F_cd term matters: dropping it breaks the FD agreement (guards
+  // against a tangent test that cannot fail).
+  std::mt19937 rng(32);
+  const Pair pair = random_penetrating_pair(rng, section(0), section(1), 0.03);
+  const MsmsPairResult base = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
+  ASSERT_TRUE(base.active);
+  const BeamSurface a(pair.a), b(pair.b);
+  const MsmsLocalEvaluation ev = evaluate_msms_local(a, b, base.local.c);
+  Eigen::Matrix<double, 3, 24> dg;
+  dg << a.dof_jacobian(ev.a), -b.dof_jacobian(ev.b);
+  MsmsPairMatrix f_dd = dg.transpose() * dg;
+  f_dd.topLeftCorner<12, 12>() += a.contracted_dof_hessian(ev.a, ev.g);
+  f_dd.bottomRightCorner<12, 12>() += b.contracted_dof_hessian(ev.b, -ev.g);
+  const double difference = max_abs(base.tangent - kPenalty * f_dd) / max_abs(base.tangent);
+  EXPECT_GT(difference, 1e-2);
+}
+
+TEST_F(MsmsPairKernelTest, SwappingAAndBGivesTheSameContact) {
+  std::mt19937 rng(33);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Pair pair = random_penetrating_pair(rng, section(trial), section(trial + 1), 0.025);
+    const MsmsPairResult ab = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
+    const Pair swapped{pair.b, pair.a};
+    const MsmsPairResult ba = kernel(swapped, msms_initial_guess(swapped.a, swapped.b), false);
+    ASSERT_TRUE(ab.active && ba.active);
+    EXPECT_NEAR(ab.local.gap, ba.local.gap, 1e-12);
+    EXPECT_NEAR((ab.force_on_a + ba.force_on_a).norm(), 0.0, 1e-9 * ab.force_on_a.norm());
+    EXPECT_NEAR((ab.local.point_a - ba.local.point_b).norm(), 0.0, 1e-10);
+    EXPECT_NEAR(ab.energy, ba.energy, 1e-12 * ab.energy);
+    MsmsPairVector permuted;
+    permuted << ba.residual.tail<12>(), ba.residual.head<12>();
+    EXPECT_LT(max_abs(ab.residual - permuted) / max_abs(ab.residual), 1e-9);
+    MsmsPairMatrix permuted_tangent;
+    permuted_tangent << ba.tangent.bottomRightCorner<12, 12>(), ba.tangent.bottomLeftCorner<12, 12>(),
+        ba.tangent.topRightCorner<12, 12>(), ba.tangent.topLeftCorner<12, 12>();
+    EXPECT_LT(max_abs(ab.tangent - permuted_tangent) / max_abs(ab.tangent), 1e-8);
+  }
+}
+
+TEST_F(MsmsPairKernelTest, NodalForcesAreInEquilibrium) {
+  // Nodal force F_i = −r_u,i and spatial moment M_i = −Ξ(α_i)⁻ᵀ r_α,i (δθ = Ξ δα).
+  std::mt19937 rng(34);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Pair pair = random_penetrating_pair(rng, section(trial), section(trial + 3), 0.03);
+    const MsmsPairResult r = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
+    ASSERT_TRUE(r.active);
+    Vec3 force_a = Vec3::Zero(), total_force = Vec3::Zero(), total_moment = Vec3::Zero();
+    Vec3 moment_a_about_axis = Vec3::Zero();
+    const Vec3 axis_point_a = BeamSurface(pair.a).axis_point(r.local.c[0]);
+    for (int k = 0; k < 4; ++k) {
+      const ElementSurfaceNodes& e = k < 2 ? pair.a : pair.b;
+      const int node = k % 2;
+      const Vec3 force = -r.residual.segment<3>(6 * k);
+      const Vec3 moment =
+          -rodrigues_xi(e.alpha[node]).transpose().partialPivLu().solve(Vec3(r.residual.segment<3>(6 * k + 3)));
+      total_force += force;
+      total_moment += e.position[node].cross(force) + moment;
+      if (k < 2) {
+        force_a += force;
+        moment_a_about_axis += (e.position[node] - axis_point_a).cross(force) + moment;
+      }
+    }
+    const double scale = r.force_on_a.norm();
+    EXPECT_GT(scale, 0.0);
+    EXPECT_NEAR((force_a - r.force_on_a).norm(), 0.0, 1e-12 * scale);
+    EXPECT_NEAR(total_force.norm(), 0.0, 1e-12 * scale);
+    EXPECT_NEAR(total_moment.norm(), 0.0, 1e-11 * scale);
+    EXPECT_NEAR((moment_a_about_axis - r.moment_on_a_about_axis_point).norm(), 0.0, 1e-11 * scale);
+    // The force on A is ε|s| along the normal from B towards A.
+    EXPECT_NEAR((r.force_on_a - kPenalty * (-r.local.gap) * r.local.normal).norm(), 0.0, 1e-12 * scale);
+  }
+}
+
+TEST_F(MsmsPairKernelTest, PaperCaseOneForceAndZeroAxisMomentForCircles) {
+  const SuperellipseSection& ellipse = section(0);
+  // Crossing at right angle, axes 0.19 apart, b = 0.1 vertical: penetration 0.01.
+  const Pair pair{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, ellipse),
+                  straight_element(Vec3(0, -1, 0.19), Vec3(0, 1, 0.19), -Vec3::UnitX(), 0.0, ellipse)};
+  const MsmsPairResult r = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
+  ASSERT_TRUE(r.active);
+  EXPECT_NEAR(r.local.gap, -0.01, 1e-13);
+  EXPECT_NEAR((r.force_on_a - Vec3(0, 0, -kPenalty * 0.01)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(r.energy, 0.5 * kPenalty * 1e-4, 1e-12);
+  EXPECT_NEAR(r.moment_on_a_about_axis_point.norm(), 0.0, 1e-12);
+
+  // Twisted circular beams: the force passes through the axis (zero moment about it);
+  // the same twist on the ellipse gives a moment about A's axis.
+  const SuperellipseSection& circle = section(1);
+  const Pair circles{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.7, circle),
+                     straight_element(Vec3(0, -1, 0.19), Vec3(0, 1, 0.19), -Vec3::UnitX(), -0.4, circle)};
+  const MsmsPairResult rc = kernel(circles, msms_initial_guess(circles.a, circles.b), false);
+  ASSERT_TRUE(rc.active);
+  EXPECT_NEAR(rc.moment_on_a_about_axis_point.norm(), 0.0, 1e-10);
+  const Pair twisted{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.3, ellipse),
+                     straight_element(Vec3(0, -1, 0.16), Vec3(0, 1, 0.16), -Vec3::UnitX(), 0.0, ellipse)};
+  const MsmsPairResult rt = kernel(twisted, msms_initial_guess(twisted.a, twisted.b), false);
+  ASSERT_TRUE(rt.active);
+  EXPECT_GT(std::abs(rt.moment_on_a_about_axis_point.x()), 1e-3 * rt.force_on_a.norm());
+}
+
+TEST_F(MsmsPairKernelTest, SeparatedPairIsInactiveButReported) {
+  const SuperellipseSection& ellipse = section(0);
+  const Pair pair{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, ellipse),
+                  straight_element(Vec3(0, -1, 0.3), Vec3(0, 1, 0.3), -Vec3::UnitX(), 0.0, ellipse)};
+  MsmsPairResult r;
+  r.residual.setOnes();
+  r.tangent.setOnes();
+  msms_pair_kernel(pair.a, pair.b, kPenalty, msms_initial_guess(pair.a, pair.b), false, MsmsLocalOptions{}, true, r);
+  EXPECT_FALSE(r.active);
+  EXPECT_EQ(r.local.status, LocalStatus::converged);
+  EXPECT_NEAR(r.local.gap, 0.1, 1e-13);
+  EXPECT_EQ(r.energy, 0.0);
+  EXPECT_EQ(max_abs(r.residual), 0.0);
+  EXPECT_EQ(max_abs(r.tangent), 0.0);
+  EXPECT_EQ(r.force_on_a.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace bc
