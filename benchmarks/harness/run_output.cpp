@@ -1,6 +1,7 @@
 #include "benchmarks/harness/run_output.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +13,16 @@
 
 namespace bc {
 namespace {
+
+// Adds the time between its construction and destruction to `total`.
+struct OutputTimer {
+  double& total;
+  std::chrono::steady_clock::time_point start;
+  ~OutputTimer() {
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+};
+
 
 namespace fs = std::filesystem;
 
@@ -259,6 +270,8 @@ void RunRecorder::record_substep(const SubstepRecord& record, const ModelState& 
                                  const std::vector<NodeReaction>& reactions,
                                  const std::vector<ContactReport>& contacts) {
   if (finished_) throw std::logic_error("RunRecorder::record_substep after finish");
+  const auto output_start = std::chrono::steady_clock::now();
+  const OutputTimer timer{output_time_s_, output_start};
   const Model& model = scene_.model;
   const std::size_t node_total = model.nodes.size();
   if (committed_state.position_converged.size() != node_total ||
@@ -391,6 +404,9 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   summary["bisections"] = result.bisections;
   summary["newton_iterations"] = result.newton_iterations;
   summary["wall_time_s"] = finite_or_null(wall_time_s);
+  summary["output_time_s"] = finite_or_null(output_time_s_);
+  summary["solve_time_s"] = std::isfinite(wall_time_s) ? nlohmann::json(wall_time_s - output_time_s_)
+                                                      : nlohmann::json(nullptr);
   summary["final_time"] = finite_or_null(result.final_time);
   summary["failure"] = result.failure;
   summary["assembly_time_s"] = finite_or_null(result.assembly_time_s);

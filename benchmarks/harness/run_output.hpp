@@ -5,7 +5,9 @@
 //
 // Files written in `output_dir` (created by the constructor):
 //   summary.json   scene, formulation (string, or null for "none"), converged, substeps,
-//                  bisections, newton_iterations, wall_time_s, final_time, failure
+//                  bisections, newton_iterations, wall_time_s (solve including
+//                  output), output_time_s (spent writing VTU files during the run),
+//                  solve_time_s (wall − output), final_time, failure
 //                  (empty when converged), assembly_time_s, linear_solve_time_s,
 //                  iterations_per_substep_max, iterations_per_substep_mean (0 without
 //                  sub-steps), nonfinite_values_dropped; with contact statistics also
@@ -123,6 +125,7 @@ class RunRecorder {
   std::optional<Snapshot> pending_last_;  ///< last sub-step, when vtk_every skipped it
   long nonfinite_dropped_ = 0;
   bool finished_ = false;
+  double output_time_s_ = 0.0;
 };
 
 }  // namespace bc
