@@ -7,6 +7,16 @@
 // Broad phase: updated at the start of every sub-step attempt, and again inside
 // the Newton iterations only when a node moved more than margin/2 since the last
 // update (broad_phase.hpp explains why that keeps the candidate list complete).
+//
+// Contacts sliding across element ends: history coordinates follow the layout
+// [ζ_A, θ_A, ζ_B, θ_B] (ζ ∈ [−1, 1] inside the element). When a pair that was in
+// contact reports outside_element, its contact has moved to the neighbouring
+// element(s) beyond the end(s) it crossed; the manager hands the history over to
+// that neighbouring pair (ζ shifted by ∓2, penetrating kept) unless that pair has a
+// contact of its own, so the contact is carried by exactly one pair and is found
+// by continuation instead of a cold start. The neighbour is evaluated in the same
+// pass (again, if it came earlier in the candidate list), so no Newton iteration
+// sees the contact vanish.
 #pragma once
 
 #include <array>
@@ -81,6 +91,14 @@ class ElementPairContact : public ContactFormulation {
 
  private:
   static std::uint64_t key(const CandidatePair& pair);
+  /// Evaluate one pair, add its blocks and reports; returns false if it failed.
+  /// `handed_to` is the neighbour its contact moved to (element_a < 0 if none).
+  bool evaluate_and_assemble(const Model& model, const ModelState& state, const CandidatePair& pair,
+                             SystemAssembly& assembly, CandidatePair& handed_to);
+  /// Hand the history of a pair whose contact left it across an element end to the
+  /// neighbouring pair; returns the neighbour (element_a < 0 if none).
+  CandidatePair hand_over(const Model& model, const CandidatePair& pair, const PairHistory& previous,
+                          const Eigen::Vector4d& exit_coordinates);
   void update_broad_phase(const Model& model, const ModelState& state);
 
   ContactSettings settings_;

@@ -3,6 +3,7 @@
 #include <sys/utsname.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -82,8 +83,39 @@ std::vector<SuiteEntry> suite_entries(const std::string& name) {
   return found->second;
 }
 
+namespace {
+
+// The first Python interpreter that can import matplotlib (Debian's own first:
+// the python3 first on PATH may be another installation without it).
+std::string plotting_python() {
+  for (const char* candidate : {"/usr/bin/python3", "python3"}) {
+    const std::string probe = std::string(candidate) + " -c 'import matplotlib' >/dev/null 2>&1";
+    if (std::system(probe.c_str()) == 0) return candidate;
+  }
+  return {};
+}
+
+bool run_plots(const std::string& script, const std::filesystem::path& source_dir,
+               const std::filesystem::path& runs, const std::filesystem::path& results) {
+  const std::string python = plotting_python();
+  if (python.empty()) {
+    std::fprintf(stderr, "warning: no python3 with matplotlib found; figures not made\n");
+    return false;
+  }
+  const std::string command = python + " '" + (source_dir / "benchmarks" / "plots" / script).string() +
+                              "' '" + runs.string() + "' '" + results.string() + "'";
+  return std::system(command.c_str()) == 0;
+}
+
+}  // namespace
+
 bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
                const std::filesystem::path& results_dir, const std::filesystem::path& runs_dir) {
+  if (name == "default") {
+    const bool validation = run_suite("validation", source_dir, results_dir, runs_dir);
+    const bool paper = run_suite("paper", source_dir, results_dir, runs_dir);
+    return validation && paper;
+  }
   const std::vector<SuiteEntry> entries = suite_entries(name);
   // Validate every scene before solving any.
   std::vector<Scene> scenes;
@@ -138,6 +170,7 @@ bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
   write_atomically(folder / "README.md", readme.str());
   write_atomically(folder / "summary.csv", csv.str());
   write_atomically(folder / "summary.json", nlohmann::json{{"suite", name}, {"machine", machine_description()}, {"runs", rows}}.dump(2) + "\n");
+  if (name == "paper") run_plots("paper_figures.py", source_dir, runs_dir / name, folder);
   return all_converged;
 }
 
