@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -78,6 +80,19 @@ RunOutcome run_scene(Scene scene, const RunOptions& options) {
   outcome.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (contact) outcome.contact = contact->statistics();
+  if (outcome.solve.converged) {
+    for (const ReferenceValue& reference : scene.references) {
+      const auto monitor = std::find_if(scene.model.monitors.begin(), scene.model.monitors.end(),
+                                        [&](const Monitor& m) { return m.name == reference.monitor; });
+      const int node = monitor->node;
+      const Vec3 values = reference.component < 3 ? total_displacement(scene.model, state, node)
+                                                  : state.rotation_total[node];
+      ReferenceCheck check{reference, values[reference.component % 3], 0.0, false};
+      check.error = std::abs(check.computed - reference.value) / reference.scale;
+      check.passed = check.error <= reference.tolerance;
+      outcome.references.push_back(check);
+    }
+  }
   recorder.finish(outcome.solve, contact ? &outcome.contact : nullptr, outcome.wall_time_s);
   return outcome;
 }

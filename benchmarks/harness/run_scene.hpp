@@ -20,6 +20,14 @@ struct RunOptions {
   std::optional<bool> vtk;                 ///< overrides [output] vtk
 };
 
+/// A reference value of the scene against the computed end state.
+struct ReferenceCheck {
+  ReferenceValue reference;
+  double computed = 0.0;
+  double error = 0.0;  ///< |computed − value| / scale
+  bool passed = false;
+};
+
 struct RunOutcome {
   SolveResult solve;
   double wall_time_s = 0.0;
@@ -27,6 +35,7 @@ struct RunOutcome {
   bool has_contact = false;
   ContactStatistics contact;
   std::filesystem::path output_dir;
+  std::vector<ReferenceCheck> references;  ///< only for a converged run
 };
 
 /// Apply the overrides of `options` to the scene's settings and validate them

@@ -321,6 +321,7 @@ struct SceneBuilder {
   void read_beams(const TableReader& root);
   void read_supports(const TableReader& root);
   void read_monitors(const TableReader& root);
+  void read_references(const TableReader& root);
   void read_steps(const TableReader& root);
   void read_contact(const TableReader& root);
   void read_output(const TableReader& root);
@@ -333,7 +334,7 @@ struct SceneBuilder {
 void SceneBuilder::read(const toml::table& root_table) {
   const TableReader root(file, root_table, "",
                          {"scene", "solver", "material", "section", "beam", "support", "monitor",
-                          "step", "contact", "output"});
+                          "step", "contact", "output", "reference"});
   read_scene_table(root);
   read_solver(root);
   read_materials(root);
@@ -341,6 +342,7 @@ void SceneBuilder::read(const toml::table& root_table) {
   read_beams(root);
   read_supports(root);
   read_monitors(root);
+  read_references(root);
   read_steps(root);
   read_contact(root);
   read_output(root);
@@ -655,6 +657,34 @@ void SceneBuilder::read_monitors(const TableReader& root) {
     monitor.name = unique_name(reader, seen, "monitor");
     monitor.node = resolve_node(reader, "node");
     scene.model.monitors.push_back(monitor);
+  }
+}
+
+void SceneBuilder::read_references(const TableReader& root) {
+  static const std::array<const char*, 6> quantities{"ux", "uy", "uz", "rx", "ry", "rz"};
+  const std::vector<const toml::table*> tables = root.tables("reference");
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const TableReader reader(file, *tables[i], indexed("reference", i),
+                             {"monitor", "quantity", "value", "scale", "tolerance", "source"});
+    ReferenceValue reference;
+    reference.monitor = reader.required_string("monitor");
+    const bool known_monitor =
+        std::any_of(scene.model.monitors.begin(), scene.model.monitors.end(),
+                    [&](const Monitor& m) { return m.name == reference.monitor; });
+    if (!known_monitor) reader.fail("monitor", "expected the name of a [[monitor]], found " + in_quotes(reference.monitor));
+    reference.quantity = reader.required_string("quantity");
+    const auto found = std::find(quantities.begin(), quantities.end(), reference.quantity);
+    if (found == quantities.end()) {
+      reader.fail("quantity", "expected one of ux, uy, uz, rx, ry, rz, found " + in_quotes(reference.quantity));
+    }
+    reference.component = static_cast<int>(found - quantities.begin());
+    reference.value = reader.required_number("value");
+    reference.scale = reader.number("scale").value_or(std::abs(reference.value));
+    reader.require("scale", reference.scale > 0.0, "a scale > 0 (needed when value is 0)", reference.scale);
+    reference.tolerance = reader.number("tolerance").value_or(1e-3);
+    reader.require("tolerance", reference.tolerance > 0.0, "a relative tolerance > 0", reference.tolerance);
+    reference.source = reader.string("source").value_or("");
+    scene.references.push_back(reference);
   }
 }
 

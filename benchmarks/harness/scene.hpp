@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "beams/model.hpp"
 #include "formulations/contact_formulation.hpp"
@@ -30,6 +31,18 @@ struct OutputSettings {
   int surface_points_zeta = 4;    ///< per element
 };
 
+/// An expected value of a monitored quantity at the end of the run (validation
+/// scenes): |computed − value| / scale ≤ tolerance, scale defaulting to |value|.
+struct ReferenceValue {
+  std::string monitor;   ///< name of a [[monitor]]
+  std::string quantity;  ///< ux, uy, uz (total displacement) or rx, ry, rz (total rotation)
+  int component = 0;     ///< 0..5 for the quantities above
+  double value = 0.0;
+  double scale = 1.0;
+  double tolerance = 1e-3;
+  std::string source;    ///< where the value comes from
+};
+
 struct Scene {
   std::string name;
   std::string description;
@@ -37,6 +50,7 @@ struct Scene {
   Model model;
   ContactSettings contact;
   OutputSettings output;
+  std::vector<ReferenceValue> references;
 };
 
 /// Read and validate a scene file.

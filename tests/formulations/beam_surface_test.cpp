@@ -9,6 +9,7 @@
 #include <memory>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <vector>
 
 namespace bc {
@@ -51,9 +52,15 @@ ElementSurfaceNodes random_nodes(std::mt19937& rng, const SuperellipseSection& s
 
 double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
+// Largest relative error seen by relative_error() in the current test (recorded as a
+// test property, so the measured accuracy is visible in the XML output).
+double worst_error = 0.0;
+
 // max |analytic − fd| relative to max(|analytic|, floor).
 double relative_error(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& fd, double floor) {
-  return max_abs(analytic - fd) / std::max(max_abs(analytic), floor);
+  const double error = max_abs(analytic - fd) / std::max(max_abs(analytic), floor);
+  worst_error = std::max(worst_error, error);
+  return error;
 }
 
 // Node-DOF perturbation k ∈ [0, 12) of d_e = [u_1, α_1, u_2, α_2].
@@ -80,6 +87,12 @@ class BeamSurfaceTest : public ::testing::Test {
   static void TearDownTestSuite() {
     delete sections_;
     sections_ = nullptr;
+  }
+  void SetUp() override { worst_error = 0.0; }
+  void TearDown() override {
+    std::ostringstream text;
+    text << std::scientific << worst_error;
+    RecordProperty("worst_relative_fd_error", text.str());
   }
   static std::vector<std::unique_ptr<SuperellipseSection>>* sections_;
 };

@@ -186,6 +186,21 @@ TEST(MsmsLocalProblemTest, PaperCaseOneEllipticGapSeparatedAndPenetrating) {
   EXPECT_LT(s3.min_hessian_eigenvalue, 0.0);  // the penetrating root is a saddle of f
 }
 
+TEST(MsmsLocalProblemTest, StartsOnTheFarSidesReachTheSeparatedMinimum) {
+  // Paper case 1 (gap 0.1) started at critical points on the wrong sides: A's bottom
+  // with B's bottom (s < 0, normals parallel) and A's bottom with B's top (s = −0.5,
+  // normals anti-parallel, but B's point is not inside A): neither is a contact.
+  const SuperellipseSection ellipse(0.2, 0.1, 2.0);
+  const CrossingPair pair = crossing_pair(ellipse, ellipse, 0.3, 0.5 * kPi, 0.0, 0.0);
+  for (const Eigen::Vector4d& start : {Eigen::Vector4d(0.0, 1.5 * kPi, 0.0, 1.5 * kPi),
+                                       Eigen::Vector4d(0.0, 1.5 * kPi, 0.0, 0.5 * kPi)}) {
+    ASSERT_LT(evaluate_msms_local(BeamSurface(pair.a), BeamSurface(pair.b), start).residual.norm(), 1e-15);
+    const MsmsLocalSolution s = solve_msms_local_problem(pair.a, pair.b, start, false);
+    ASSERT_EQ(s.status, LocalStatus::converged);
+    EXPECT_NEAR(s.gap, 0.1, 1e-12);
+  }
+}
+
 TEST(MsmsLocalProblemTest, ContinuationThroughTouchingFollowsTheExactGap) {
   const double radius = 0.1;
   const SuperellipseSection circle(radius, radius, 2.0);
