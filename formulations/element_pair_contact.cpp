@@ -94,7 +94,7 @@ CandidatePair ElementPairContact::hand_over(const Model& model, const CandidateP
     moved.normal = -moved.normal;
   }
   const auto existing = trial_history_.find(key(neighbour));
-  if (existing != trial_history_.end() && existing->second.penetrating) return neighbour;
+  if (existing != trial_history_.end() && existing->second.penetrating) return CandidatePair{};
   trial_history_[key(neighbour)] = moved;
   return neighbour;
 }
@@ -110,40 +110,52 @@ void ElementPairContact::begin_substep(const Model& model, const ModelState& sta
   update_broad_phase(model, state);
 }
 
-bool ElementPairContact::evaluate_and_assemble(const Model& model, const ModelState& state,
-                                               const CandidatePair& pair, SystemAssembly& assembly,
-                                               CandidatePair& handed_to) {
+namespace {
+
+// How far the pair's contact point lies beyond its elements' ends (0: inside).
+double overshoot(const PairHistory& history) {
+  return std::max({0.0, std::abs(history.coordinates[0]) - 1.0, std::abs(history.coordinates[2]) - 1.0});
+}
+
+// Two elements on the same beam, next to each other.
+bool adjacent(const Model& model, int e, int f) {
+  const Element& x = model.elements[e];
+  const Element& y = model.elements[f];
+  return x.beam == y.beam && std::abs(x.index_in_beam - y.index_in_beam) == 1;
+}
+
+// Pairs that can carry the same physical contact across an element end.
+bool neighbouring_pairs(const Model& model, const CandidatePair& p, const CandidatePair& q) {
+  const auto same_or_adjacent = [&](int e, int f) { return e == f || adjacent(model, e, f); };
+  const bool direct = same_or_adjacent(p.element_a, q.element_a) && same_or_adjacent(p.element_b, q.element_b);
+  const bool crossed = same_or_adjacent(p.element_a, q.element_b) && same_or_adjacent(p.element_b, q.element_a);
+  return !(p == q) && (direct || crossed);
+}
+
+}  // namespace
+
+void ElementPairContact::evaluate(const Model& model, const ModelState& state, const CandidatePair& pair,
+                                  bool with_tangent, std::vector<CandidatePair>& handed_to) {
   const std::uint64_t pair_key = key(pair);
   const auto found = trial_history_.find(pair_key);
   const PairHistory* previous = found == trial_history_.end() ? nullptr : &found->second;
+  const bool was_penetrating = previous != nullptr && previous->penetrating;
+  const PairHistory before = was_penetrating ? *previous : PairHistory{};
   evaluation_.reset();
-  evaluate_pair(model, state, pair, previous, assembly.with_tangent(), evaluation_);
+  evaluate_pair(model, state, pair, previous, with_tangent, evaluation_);
   ++trial_status_counts_[static_cast<int>(evaluation_.status)];
   trial_local_iterations_max_ = std::max(trial_local_iterations_max_, evaluation_.local_iterations);
-  const bool left_across_end = previous != nullptr && previous->penetrating &&
-                               evaluation_.status == LocalStatus::outside_element;
-  const PairHistory left_from = left_across_end ? *previous : PairHistory{};
+  if (evaluation_.failed) evaluation_failed_ = true;
   trial_history_[pair_key] = evaluation_.history;
-  handed_to = left_across_end ? hand_over(model, pair, left_from, evaluation_.history.coordinates)
-                              : CandidatePair{};
-  if (!evaluation_.contributes) return !evaluation_.failed;
-  trial_penetration_max_ = std::max(trial_penetration_max_, evaluation_.penetration);
-  const std::span<const int> dofs(evaluation_.dofs.data(), evaluation_.dof_count);
-  if (assembly.with_tangent()) {
-    assembly.add(dofs, evaluation_.residual, evaluation_.tangent);
-  } else {
-    assembly.add_residual(dofs, evaluation_.residual);
+  // A contact that left the elements (or is about to: a point slightly beyond an
+  // end) is offered to the neighbouring pair beyond that end.
+  const bool left = evaluation_.status == LocalStatus::outside_element ||
+                    (evaluation_.contributes && overshoot(evaluation_.history) > 0.0);
+  if (was_penetrating && left) {
+    const CandidatePair neighbour = hand_over(model, pair, before, evaluation_.history.coordinates);
+    if (neighbour.element_a >= 0) handed_to.push_back(neighbour);
   }
-  const Element& element_a = model.elements[pair.element_a];
-  const Element& element_b = model.elements[pair.element_b];
-  for (ContactReport report : evaluation_.points) {
-    report.beam_a = element_a.beam;
-    report.element_a = element_a.index_in_beam;
-    report.beam_b = element_b.beam;
-    report.element_b = element_b.index_in_beam;
-    trial_reports_.push_back(report);
-  }
-  return !evaluation_.failed;
+  if (evaluation_.contributes) contributions_.push_back(Contribution{pair, evaluation_});
 }
 
 bool ElementPairContact::assemble(const Model& model, const ModelState& state,
@@ -154,26 +166,83 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
   trial_status_counts_.fill(0);
   trial_local_iterations_max_ = 0;
   trial_penetration_max_ = 0.0;
+  evaluation_failed_ = false;
+  contributions_.clear();
   const std::vector<CandidatePair>& candidates = broad_phase_->candidates();
-  bool ok = true;
-  // Pairs that received a contact from a neighbour after their own evaluation in
-  // this pass are evaluated again at once, so that no Newton iteration sees the
-  // contact vanish while it moves across an element end.
+
+  // 1. Evaluate every candidate. A pair that received a contact from a neighbour
+  //    after its own evaluation in this pass is evaluated again at once, so that
+  //    no Newton iteration sees a contact vanish while it crosses an element end.
+  std::vector<CandidatePair> handed_to;
   std::vector<CandidatePair> revisit;
   for (const CandidatePair& pair : candidates) {
-    CandidatePair handed_to;
-    ok = evaluate_and_assemble(model, state, pair, assembly, handed_to) && ok;
-    if (handed_to.element_a >= 0 && handed_to < pair) revisit.push_back(handed_to);
+    handed_to.clear();
+    evaluate(model, state, pair, assembly.with_tangent(), handed_to);
+    for (const CandidatePair& neighbour : handed_to) {
+      if (neighbour < pair) revisit.push_back(neighbour);
+    }
   }
   for (std::size_t k = 0; k < revisit.size() && k < 4 * candidates.size(); ++k) {
     const CandidatePair pair = revisit[k];
     if (!std::binary_search(candidates.begin(), candidates.end(), pair)) continue;
-    CandidatePair handed_to;
-    ok = evaluate_and_assemble(model, state, pair, assembly, handed_to) && ok;
-    if (handed_to.element_a >= 0) revisit.push_back(handed_to);
+    contributions_.erase(std::remove_if(contributions_.begin(), contributions_.end(),
+                                        [&](const Contribution& c) { return c.pair == pair; }),
+                         contributions_.end());
+    handed_to.clear();
+    evaluate(model, state, pair, assembly.with_tangent(), handed_to);
+    revisit.insert(revisit.end(), handed_to.begin(), handed_to.end());
+  }
+
+  // 2. One physical contact, one pair: among neighbouring pairs whose contact
+  //    points coincide (within the section size), keep the pair whose point lies
+  //    inside its elements (deepest if several), else the one overshooting least
+  //    (a convex element end, where the true point is the shared node).
+  std::vector<char> kept(contributions_.size(), 1);
+  for (std::size_t i = 0; i < contributions_.size(); ++i) {
+    for (std::size_t j = i + 1; j < contributions_.size(); ++j) {
+      if (!kept[i] || !kept[j]) continue;
+      const Contribution& p = contributions_[i];
+      const Contribution& q = contributions_[j];
+      if (!neighbouring_pairs(model, p.pair, q.pair)) continue;
+      const double size = std::max(model.section_of(model.elements[p.pair.element_a]).bounding_radius(),
+                                   model.section_of(model.elements[p.pair.element_b]).bounding_radius());
+      if (p.evaluation.points.empty() || q.evaluation.points.empty() ||
+          (p.evaluation.points.front().point_a - q.evaluation.points.front().point_a).norm() > size) {
+        continue;
+      }
+      const double over_p = overshoot(p.evaluation.history), over_q = overshoot(q.evaluation.history);
+      const bool keep_p = over_p != over_q ? over_p < over_q
+                                           : p.evaluation.penetration >= q.evaluation.penetration;
+      const std::size_t dropped = keep_p ? j : i;
+      kept[dropped] = 0;
+      trial_history_[key(contributions_[dropped].pair)].penetrating = false;
+    }
+  }
+
+  // 3. Assemble the kept contributions.
+  for (std::size_t i = 0; i < contributions_.size(); ++i) {
+    if (!kept[i]) continue;
+    const Contribution& c = contributions_[i];
+    const PairEvaluation& e = c.evaluation;
+    trial_penetration_max_ = std::max(trial_penetration_max_, e.penetration);
+    const std::span<const int> dofs(e.dofs.data(), e.dof_count);
+    if (assembly.with_tangent()) {
+      assembly.add(dofs, e.residual, e.tangent);
+    } else {
+      assembly.add_residual(dofs, e.residual);
+    }
+    const Element& element_a = model.elements[c.pair.element_a];
+    const Element& element_b = model.elements[c.pair.element_b];
+    for (ContactReport report : e.points) {
+      report.beam_a = element_a.beam;
+      report.element_a = element_a.index_in_beam;
+      report.beam_b = element_b.beam;
+      report.element_b = element_b.index_in_beam;
+      trial_reports_.push_back(report);
+    }
   }
   statistics_.contact_time_s += seconds_since(start);
-  return ok;
+  return !evaluation_failed_;
 }
 
 void ElementPairContact::commit(const Model&, const ModelState&) {

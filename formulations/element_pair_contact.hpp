@@ -9,14 +9,16 @@
 // update (broad_phase.hpp explains why that keeps the candidate list complete).
 //
 // Contacts sliding across element ends: history coordinates follow the layout
-// [ζ_A, θ_A, ζ_B, θ_B] (ζ ∈ [−1, 1] inside the element). When a pair that was in
-// contact reports outside_element, its contact has moved to the neighbouring
-// element(s) beyond the end(s) it crossed; the manager hands the history over to
-// that neighbouring pair (ζ shifted by ∓2, penetrating kept) unless that pair has a
-// contact of its own, so the contact is carried by exactly one pair and is found
-// by continuation instead of a cold start. The neighbour is evaluated in the same
-// pass (again, if it came earlier in the candidate list), so no Newton iteration
-// sees the contact vanish.
+// [ζ_A, θ_A, ζ_B, θ_B] (ζ ∈ [−1, 1] inside the element). A formulation may report
+// a contact slightly beyond an element end (|ζ| ≤ 1 + tolerance, the paper's
+// "possible neighbour"). When a pair that was in contact reports its point beyond
+// an end (or outside_element), the manager hands the history to the neighbouring
+// pair beyond that end (ζ shifted by ∓2, penetrating kept) unless that pair has a
+// contact of its own, and evaluates it in the same pass (again, if it came earlier
+// in the candidate list), so no Newton iteration sees the contact vanish. Then,
+// among neighbouring pairs whose points coincide, exactly one is kept: one whose
+// point is inside its elements (the deepest), else the one overshooting least
+// (a convex element end). So a contact is neither lost nor counted twice.
 #pragma once
 
 #include <array>
@@ -91,12 +93,20 @@ class ElementPairContact : public ContactFormulation {
 
  private:
   static std::uint64_t key(const CandidatePair& pair);
-  /// Evaluate one pair, add its blocks and reports; returns false if it failed.
-  /// `handed_to` is the neighbour its contact moved to (element_a < 0 if none).
-  bool evaluate_and_assemble(const Model& model, const ModelState& state, const CandidatePair& pair,
-                             SystemAssembly& assembly, CandidatePair& handed_to);
+  /// Evaluate one pair; a contributing evaluation is kept in contributions_, the
+  /// neighbour its contact was handed to (if any) appended to `handed_to`.
+  void evaluate(const Model& model, const ModelState& state, const CandidatePair& pair,
+                bool with_tangent, std::vector<CandidatePair>& handed_to);
+
+  struct Contribution {
+    CandidatePair pair;
+    PairEvaluation evaluation;
+  };
+  std::vector<Contribution> contributions_;
+  bool evaluation_failed_ = false;
   /// Hand the history of a pair whose contact left it across an element end to the
-  /// neighbouring pair; returns the neighbour (element_a < 0 if none).
+  /// neighbouring pair; returns the neighbour (element_a < 0 if none or if the
+  /// neighbour already carries a contact of its own).
   CandidatePair hand_over(const Model& model, const CandidatePair& pair, const PairHistory& previous,
                           const Eigen::Vector4d& exit_coordinates);
   void update_broad_phase(const Model& model, const ModelState& state);

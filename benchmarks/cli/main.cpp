@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "benchmarks/harness/run_scene.hpp"
 #include "benchmarks/harness/scene.hpp"
@@ -18,12 +19,12 @@ constexpr int kExitNotConverged = 1;
 constexpr int kExitBadInput = 2;
 
 int run_command(const std::string& scene_file, const std::string& out, const std::string& formulation,
-                double penalty, bool no_vtk, bool quiet) {
+                std::optional<double> penalty, bool no_vtk, bool quiet) {
   bc::Scene scene = bc::read_scene(scene_file);
   bc::RunOptions options;
   options.output_dir = out.empty() ? std::filesystem::path("runs") / scene.name : std::filesystem::path(out);
   if (!formulation.empty()) options.formulation = formulation;
-  if (penalty > 0.0) options.penalty = penalty;
+  options.penalty = penalty;
   if (no_vtk) options.vtk = false;
   options.progress = !quiet;
   const bc::RunOutcome outcome = bc::run_scene(std::move(scene), options);
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string scene_file, out, formulation;
-  double penalty = 0.0;
+  std::optional<double> penalty;
   bool no_vtk = false, quiet = false;
   CLI::App* run = app.add_subcommand("run", "solve one scene and write its outputs");
   run->add_option("scene", scene_file, "scene file (TOML)")->required();

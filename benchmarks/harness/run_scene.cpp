@@ -39,7 +39,13 @@ class ProgressLine {
 
 void apply_run_options(Scene& scene, const RunOptions& options) {
   if (options.formulation) scene.contact.formulation = *options.formulation;
-  if (options.penalty) scene.contact.penalty = *options.penalty;
+  if (options.penalty) {
+    if (!(*options.penalty > 0.0) || !std::isfinite(*options.penalty)) {
+      throw SceneError(scene.source.string(), "--penalty",
+                       "expected a finite penalty > 0 [N/m], found " + std::to_string(*options.penalty));
+    }
+    scene.contact.penalty = *options.penalty;
+  }
   if (options.vtk) scene.output.vtk = *options.vtk;
   try {
     make_contact_formulation(scene.model, scene.contact);

@@ -11,10 +11,12 @@
 // beam of 10 000 quadratic or linear elements. Every model is evaluated at a
 // deformed state: a seeded random increment of the DOFs, small relative to the
 // node spacing. Counters: dofs and nonzeros of the matrix handled (all DOFs for
-// the assembly, the free DOFs for the solve), elements; the solve's label names
-// the factorization used and relative_residual checks its solution.
+// the assembly, the free DOFs for the solve), elements; kernels_us and
+// sparse_build_us split the assembly's wall time per iteration; the solve's label
+// names the factorization used and relative_residual checks its solution.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <memory>
 #include <random>
 #include <string>
@@ -45,7 +47,8 @@ void deform(DeformedModel& deformed, double displacement, double rotation) {
   std::mt19937 generator(20240613);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int dof = 0; dof < deformed.model.dof_count(); ++dof) {
-    deformed.state.increment[dof] = (dof % kDofsPerNode < 3 ? displacement : rotation) * unit(generator);
+    deformed.state.increment[dof] =
+        (dof % kDofsPerNode < 3 ? displacement : rotation) * unit(generator);
   }
   std::vector<char> held(deformed.model.nodes.size(), 0);
   for (const Support& support : deformed.model.supports) held[support.node] = 1;
@@ -117,19 +120,33 @@ void reduced_system(const DeformedModel& deformed, Eigen::SparseMatrix<double>& 
 }
 
 void assembly_benchmark(benchmark::State& benchmark_state, const DeformedModel& deformed) {
+  using Clock = std::chrono::steady_clock;
   SystemAssembly assembly(deformed.model.dof_count());
   Eigen::Index nonzeros = 0;
+  // Warm-up: the triplet list reaches its final capacity (kept by clear()), as it
+  // does after the first iteration of a solve.
+  assemble_beams(deformed.model, deformed.state, assembly);
+  double kernel_seconds = 0.0, sparse_seconds = 0.0;
   for (auto _ : benchmark_state) {
+    const auto start = Clock::now();
     assembly.clear(true);
     assemble_beams(deformed.model, deformed.state, assembly);
+    const auto kernels_done = Clock::now();
     const Eigen::SparseMatrix<double> tangent = assembly.tangent();
     nonzeros = tangent.nonZeros();
     benchmark::DoNotOptimize(tangent.valuePtr());
     benchmark::ClobberMemory();
+    kernel_seconds += std::chrono::duration<double>(kernels_done - start).count();
+    sparse_seconds += std::chrono::duration<double>(Clock::now() - kernels_done).count();
   }
   benchmark_state.counters["dofs"] = deformed.model.dof_count();
   benchmark_state.counters["nonzeros"] = static_cast<double>(nonzeros);
   benchmark_state.counters["elements"] = static_cast<double>(deformed.model.elements.size());
+  // Wall-clock split per iteration: element kernels + triplets, then the sparse build.
+  benchmark_state.counters["kernels_us"] =
+      benchmark::Counter(1e6 * kernel_seconds, benchmark::Counter::kAvgIterations);
+  benchmark_state.counters["sparse_build_us"] =
+      benchmark::Counter(1e6 * sparse_seconds, benchmark::Counter::kAvgIterations);
 }
 
 void linear_solve_benchmark(benchmark::State& benchmark_state, const DeformedModel& deformed,

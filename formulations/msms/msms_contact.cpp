@@ -21,6 +21,9 @@ MsmsContact::MsmsContact(const Model& model, const ContactSettings& settings)
     : ElementPairContact(model, settings) {
   options_.tolerance = settings.local_tolerance;
   options_.max_iterations = settings.local_max_iterations;
+  // Report points slightly beyond an element end as contacts ("possible
+  // neighbours"); the manager decides which pair carries them.
+  options_.zeta_tolerance = kPossibleNeighbourZeta;
 }
 
 void MsmsContact::evaluate_pair(const Model& model, const ModelState& state, const CandidatePair& pair,

@@ -2,11 +2,13 @@
 // candidate element pair from the broad phase is one potential contact point,
 // found by the 4-unknown local problem (msms_local_problem.hpp) and enforced by
 // penalty with the consistent tangent (msms_pair_kernel.hpp).
+// Points up to kPossibleNeighbourZeta beyond an element end are still reported as
+// contacts; element_pair_contact.hpp keeps exactly one pair per physical contact.
 //
 // Pair history: the last local solution c (continuation start for the next
 // Newton iteration and the next sub-step) and whether the pair was penetrating
 // (which selects the saddle search). A pair whose closest point leaves the
-// element (|ζ| > 1) is inactive: the neighbouring pair owns that point.
+// element (|ζ| > 1 + kPossibleNeighbourZeta) is inactive: a neighbouring pair owns it.
 // A local problem that fails on a pair that was in contact fails the evaluation,
 // so the solver bisects the sub-step.
 #pragma once
@@ -19,6 +21,9 @@ namespace bc {
 
 /// The two end nodes of a model element as the contact surface sees them.
 ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& state, int element);
+
+/// How far beyond an element end (in ζ) a contact point is still reported.
+inline constexpr double kPossibleNeighbourZeta = 0.1;
 
 class MsmsContact final : public ElementPairContact {
  public:

@@ -88,8 +88,8 @@ TEST(StaticSolverTest, DrivenSupportReachesPrescribedDisplacementAndRotation) {
   first.end_time = 1.0;
   first.substeps = 3;
   first.adaptive = false;
-  first.motions.push_back({root_node(model), {true, true, true, true, true, true},
-                           first_displacement, first_rotation});
+  first.motions.push_back(
+      {root_node(model), {true, true, true, true, true, true}, first_displacement, first_rotation});
   LoadStep second = first;
   second.name = "move_again";
   second.end_time = 2.0;
@@ -106,12 +106,13 @@ TEST(StaticSolverTest, DrivenSupportReachesPrescribedDisplacementAndRotation) {
   // Motions are increments added step after step; rotations of fixed global axes compose.
   const int root = root_node(model);
   const Vec3 displacement = first_displacement + second_displacement;
-  const Mat3 rotation = rotation_from_vector(second_rotation) * rotation_from_vector(first_rotation);
+  const Mat3 rotation =
+      rotation_from_vector(second_rotation) * rotation_from_vector(first_rotation);
   EXPECT_LT((total_displacement(model, solved.state, root) - displacement).norm(), 1e-14);
-  EXPECT_LT((solved.state.rotation_converged[root] -
-             rotation * model.nodes[root].reference_rotation)
-                .norm(),
-            1e-13);
+  EXPECT_LT(
+      (solved.state.rotation_converged[root] - rotation * model.nodes[root].reference_rotation)
+          .norm(),
+      1e-13);
   EXPECT_LT((solved.state.rotation_total[root] - rotation_vector_from_matrix(rotation)).norm(),
             1e-13);
 
@@ -144,20 +145,20 @@ TEST(StaticSolverTest, FourSubstepsGiveTheStateOfOneInTheLinearRange) {
   ASSERT_GT(tip_one.norm(), 5e-5);
   EXPECT_LT((tip_one - tip_four).norm(), 1e-9 * tip_one.norm());
   for (std::size_t node = 0; node < model.nodes.size(); ++node) {
-    EXPECT_LT((solutions[0].state.position_converged[node] -
-               solutions[1].state.position_converged[node])
-                  .norm(),
-              1e-9 * tip_one.norm())
+    EXPECT_LT(
+        (solutions[0].state.position_converged[node] - solutions[1].state.position_converged[node])
+            .norm(),
+        1e-9 * tip_one.norm())
         << "node " << node;
-    EXPECT_LT((solutions[0].state.rotation_total[node] - solutions[1].state.rotation_total[node])
-                  .norm(),
-              1e-9 * solutions[0].state.rotation_total[tip].norm())
+    EXPECT_LT(
+        (solutions[0].state.rotation_total[node] - solutions[1].state.rotation_total[node]).norm(),
+        1e-9 * solutions[0].state.rotation_total[tip].norm())
         << "node " << node;
   }
 }
 
 TEST(StaticSolverTest, ClampReactionsBalanceTheTipLoadInTheDeformedConfiguration) {
-  // Large deflection (tip rotation ~0.4 rad), so the moment arm is the deformed one.
+  // Large deflection (tip deflection about 0.1 L), so the moment arm is the deformed one.
   Model model = make_rod(8, ElementType::quadratic, false);
   const double scale = bending_stiffness(model) / (kLength * kLength);
   const Vec3 force = scale * Vec3(0.0, 0.15, -0.3);
@@ -190,14 +191,18 @@ TEST(StaticSolverTest, NonAdaptiveStepThatCannotConvergeReportsWhereItStopped) {
   lift.end_time = 1.0;
   lift.substeps = 2;
   lift.adaptive = false;
-  lift.motions.push_back({root_node(model), {true, true, true, false, false, false},
-                          Vec3(0.0, 0.0, 0.1), Vec3::Zero()});
+  lift.motions.push_back({root_node(model),
+                          {true, true, true, false, false, false},
+                          Vec3(0.0, 0.0, 0.1),
+                          Vec3::Zero()});
   LoadStep twist;
   twist.name = "twist";
   twist.end_time = 3.0;
   twist.substeps = 1;
   twist.adaptive = false;
-  twist.motions.push_back({root_node(model), {true, true, true, true, true, true}, Vec3::Zero(),
+  twist.motions.push_back({root_node(model),
+                           {true, true, true, true, true, true},
+                           Vec3::Zero(),
                            0.95 * std::numbers::pi * Vec3::UnitY()});
   model.steps = {lift};
   const Solved lifted = solve(model);
@@ -212,8 +217,7 @@ TEST(StaticSolverTest, NonAdaptiveStepThatCannotConvergeReportsWhereItStopped) {
   EXPECT_NE(solved.result.failure.find("'twist'"), std::string::npos) << solved.result.failure;
   EXPECT_NE(solved.result.failure.find("t = 1 to t = 3"), std::string::npos)
       << solved.result.failure;
-  EXPECT_NE(solved.result.failure.find("not adaptive"), std::string::npos)
-      << solved.result.failure;
+  EXPECT_NE(solved.result.failure.find("not adaptive"), std::string::npos) << solved.result.failure;
   // The state is the last converged one (end of "lift"), with no increment left.
   EXPECT_EQ(solved.state.increment.lpNorm<Eigen::Infinity>(), 0.0);
   for (std::size_t node = 0; node < model.nodes.size(); ++node) {
@@ -260,7 +264,8 @@ TEST(StaticSolverTest, AdaptiveStepBisectsAndReachesTheSemicircle) {
   // turns by π (more than one sub-step may), ending at (0, 0, 2 L/π) facing −x.
   Model model = make_rod(16, ElementType::quadratic, false);
   const double moment = std::numbers::pi * bending_stiffness(model) / kLength;
-  model.steps.push_back(tip_load_step(model, "roll", 1.0, 1, Vec3::Zero(), -moment * Vec3::UnitY()));
+  model.steps.push_back(
+      tip_load_step(model, "roll", 1.0, 1, Vec3::Zero(), -moment * Vec3::UnitY()));
   model.solver.max_iterations = 8;
 
   const Solved solved = solve(model);

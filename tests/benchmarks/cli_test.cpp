@@ -240,7 +240,8 @@ TEST(CliTest, CheckAcceptsEveryShippedScene) {
   const Sandbox sandbox;
   std::vector<fs::path> scenes;
   for (const auto& entry : fs::recursive_directory_iterator(kScenes)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".toml") scenes.push_back(entry.path());
+    if (entry.is_regular_file() && entry.path().extension() == ".toml")
+      scenes.push_back(entry.path());
   }
   ASSERT_GE(scenes.size(), 9u);
   for (const fs::path& scene : scenes) {
@@ -266,11 +267,11 @@ std::vector<BadScene> bad_scenes() {
        replaced(good, "[[material]]\nname = \"steel\"\nE = 2.0e11\nnu = 0.3\n", ""),
        "beam[0].material"},
       {"beam_without_material", replaced(good, "material = \"steel\"\n", ""), "beam[0].material"},
-      {"monitor_index_out_of_range", replaced(good, "node = \"rod.end\"\n\n[[step]]",
-                                              "node = \"rod.99\"\n\n[[step]]"),
+      {"monitor_index_out_of_range",
+       replaced(good, "node = \"rod.end\"\n\n[[step]]", "node = \"rod.99\"\n\n[[step]]"),
        "monitor[0].node"},
-      {"monitor_on_unknown_beam", replaced(good, "node = \"rod.end\"\n\n[[step]]",
-                                           "node = \"ghost.end\"\n\n[[step]]"),
+      {"monitor_on_unknown_beam",
+       replaced(good, "node = \"rod.end\"\n\n[[step]]", "node = \"ghost.end\"\n\n[[step]]"),
        "monitor[0].node"},
       {"negative_penalty", rod_scene("\n[contact]\nformulation = \"msms\"\npenalty = -1.0e9\n"),
        "contact.penalty"},
@@ -301,8 +302,9 @@ TEST(CliTest, BadScenesExitWithTwoNameTheKeyAndWriteNothing) {
 TEST(CliTest, BogusFormulationExitsWithTwoAndWritesNothing) {
   const Sandbox sandbox;
   const fs::path out = sandbox.work() / "out";
-  const CliRun run = run_cli(sandbox, {"run", (kScenes / "validation/cantilever_tip_load.toml").string(),
-                                    "--formulation", "bogus", "--out", out.string()});
+  const CliRun run =
+      run_cli(sandbox, {"run", (kScenes / "validation/cantilever_tip_load.toml").string(),
+                        "--formulation", "bogus", "--out", out.string()});
   EXPECT_EQ(run.exit_code, kExitBadInput) << run.err;
   EXPECT_NE(run.err.find("cantilever_tip_load.toml"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("'bogus'"), std::string::npos) << run.err;
@@ -310,9 +312,9 @@ TEST(CliTest, BogusFormulationExitsWithTwoAndWritesNothing) {
   EXPECT_TRUE(sandbox.work_is_empty());
 
   // Without --out the default folder (runs/<scene>) is not created either.
-  const CliRun default_out = run_cli(
-      sandbox, {"run", (kScenes / "validation/cantilever_tip_load.toml").string(), "--formulation",
-                "bogus"});
+  const CliRun default_out =
+      run_cli(sandbox, {"run", (kScenes / "validation/cantilever_tip_load.toml").string(),
+                        "--formulation", "bogus"});
   EXPECT_EQ(default_out.exit_code, kExitBadInput) << default_out.err;
   EXPECT_TRUE(sandbox.work_is_empty());
 }
@@ -320,8 +322,7 @@ TEST(CliTest, BogusFormulationExitsWithTwoAndWritesNothing) {
 TEST(CliTest, NonPositivePenaltyOptionExitsWithTwoAndWritesNothing) {
   // Two rods far apart with MS-MS contact: a valid run except for the option.
   const Sandbox sandbox;
-  const std::string text =
-      rod_scene(R"(
+  const std::string text = rod_scene(R"(
 [[beam]]
 name = "far"
 start = [0.0, 5.0, 0.0]
@@ -342,8 +343,8 @@ vtk = false
   ASSERT_EQ(run_cli(sandbox, {"check", scene.string()}).exit_code, 0);
   for (const std::string penalty : {"-1e9", "0"}) {
     SCOPED_TRACE(penalty);
-    const CliRun run = run_cli(sandbox, {"run", scene.string(), "--penalty=" + penalty, "--out",
-                                      out.string()});
+    const CliRun run =
+        run_cli(sandbox, {"run", scene.string(), "--penalty=" + penalty, "--out", out.string()});
     EXPECT_EQ(run.exit_code, kExitBadInput) << run.err;
     EXPECT_NE(run.err.find("penalty"), std::string::npos) << run.err;
     EXPECT_FALSE(fs::exists(out));
@@ -383,7 +384,8 @@ TEST(CliTest, RunThatCannotConvergeExitsWithOneAndKeepsFiniteConvergedOutputs) {
   EXPECT_TRUE(steps[1].starts_with("1,0.5,")) << steps[1];
   EXPECT_TRUE(steps[2].starts_with("2,1,")) << steps[2];
   for (std::size_t row = 1; row < steps.size(); ++row) {
-    EXPECT_TRUE(std::regex_match(steps[row], std::regex("[0-9]+,[0-9.]+,[0-9]+,1,0"))) << steps[row];
+    EXPECT_TRUE(std::regex_match(steps[row], std::regex("[0-9]+,[0-9.]+,[0-9]+,1,0")))
+        << steps[row];
   }
   // The Newton log holds the failed attempt too (sub-step 3), the monitors only t ≤ 1.
   const std::vector<std::string> newton = lines_of(read_text(out / "newton.csv"));
@@ -410,9 +412,9 @@ TEST(CliTest, RunThatCannotConvergeExitsWithOneAndKeepsFiniteConvergedOutputs) {
 TEST(CliTest, GoodRunWritesEveryOutputWithItsHeader) {
   const Sandbox sandbox;
   const fs::path out = sandbox.work() / "out";
-  const CliRun run =
-      run_cli(sandbox, {"run", (kScenes / "validation/cantilever_tip_load.toml").string(), "--out",
-                        out.string()});
+  const CliRun run = run_cli(
+      sandbox,
+      {"run", (kScenes / "validation/cantilever_tip_load.toml").string(), "--out", out.string()});
   ASSERT_EQ(run.exit_code, 0) << run.err;
 
   const nlohmann::json summary = nlohmann::json::parse(read_text(out / "summary.json"));
@@ -465,9 +467,9 @@ TEST(CliTest, VtkFilesFollowTheSceneAndNoVtk) {
   EXPECT_NE(pvd.find("file=\"vtk/step_00002.vtu\""), std::string::npos) << pvd;
 
   const fs::path without_vtk = sandbox.work() / "without_vtk";
-  ASSERT_EQ(
-      run_cli(sandbox, {"run", scene.string(), "--no-vtk", "--out", without_vtk.string()}).exit_code,
-      0);
+  ASSERT_EQ(run_cli(sandbox, {"run", scene.string(), "--no-vtk", "--out", without_vtk.string()})
+                .exit_code,
+            0);
   EXPECT_TRUE(fs::exists(without_vtk / "summary.json"));
   EXPECT_FALSE(fs::exists(without_vtk / "vtk"));
   EXPECT_FALSE(fs::exists(without_vtk / "results.pvd"));
@@ -485,8 +487,8 @@ TEST(CliTest, ProgressLineOnlyOnATerminal) {
   const std::string shown = run_cli_on_terminal(sandbox, {"run", scene.string(), "--out", "tty"});
   EXPECT_NE(shown.find("\rrod: step 'load', sub-step 1, t = 0.5"), std::string::npos) << shown;
   EXPECT_NE(shown.find("\rrod: step 'load', sub-step 2, t = 1"), std::string::npos) << shown;
-  const std::string quiet = run_cli_on_terminal(
-      sandbox, {"run", scene.string(), "--quiet", "--out", "tty_quiet"});
+  const std::string quiet =
+      run_cli_on_terminal(sandbox, {"run", scene.string(), "--quiet", "--out", "tty_quiet"});
   EXPECT_EQ(quiet.find("sub-step 1, t ="), std::string::npos) << quiet;
 }
 

@@ -11,7 +11,6 @@
 #include <fstream>
 #include <limits>
 #include <memory>
-#include <numbers>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -400,6 +399,94 @@ TEST(MsmsSlidingTest, BeamAt60DegreesKeepsOneContactAcrossElementEndsOfBoth) {
   check_sliding(sliding_scene_at_60_degrees(), {2, 3, 4});
 }
 
+// A convex kink: the element chords of a curved beam meet at an angle (here
+// 5°) on the outside of the curve, and a beam sliding over the outside crosses
+// it. Beam A: arc of radius 1 about (0, 0, −1) in the x-z plane, 40°, 8
+// elements of 5°, clamped at both ends, its top node at (0, 0, 0) between
+// elements 3 and 4. Its contact surface is the cylinder r = 0.02 around the
+// chords (formulation.md §3). Beam B as in sliding_across_elements.toml (along
+// y, r = 0.02, both ends driven), initially above the middle of the chord of A's
+// element 3 (x = −sin 2.5° cos 2.5°, chord surface at cos² 2.5° − 1 + r/cos 2.5°),
+// 0.002 above it; pressed by 0.003 (δ₀ = 1e-3), then dragged over the top node
+// to the middle of element 4 in 160 sub-steps of 0.545 mm. Along each straight
+// chord the overlap changes by tan 2.5° · 0.545 mm = 2.4e-5 per sub-step
+// (1e-3 at the middles, 2.9e-3 at the top node): the force changes by at most
+// 2.4 % per sub-step. Contact must never be lost.
+TEST(MsmsSlidingTest, BeamSlidingOverAConvexElementEndKeepsContact) {
+  const std::string text = R"(
+[[material]]
+name = "steel"
+E = 2.0e11
+nu = 0.3
+[[section]]
+name = "circle_r0.02"
+a = 0.02
+b = 0.02
+n = 2
+shear_factor = 0.9
+[[beam]]
+name = "A"
+start = [-0.3420201433256687, 0.0, -0.06030737921409157]
+arc_center = [0.0, 0.0, -1.0]
+arc_axis = [0.0, 1.0, 0.0]
+arc_angle_deg = 40.0
+elements = 8
+section = "circle_r0.02"
+material = "steel"
+b_axis = [0.0, 1.0, 0.0]
+[[beam]]
+name = "B"
+start = [-0.04357787137382909, -0.25, 0.040116402749139281]
+end = [-0.04357787137382909, 0.25, 0.040116402749139281]
+elements = 5
+section = "circle_r0.02"
+material = "steel"
+b_axis = [0.0, 0.0, 1.0]
+[[support]]
+node = "A.start"
+[[support]]
+node = "A.end"
+[[support]]
+node = "B.start"
+driven = true
+[[support]]
+node = "B.end"
+driven = true
+[[step]]
+name = "press"
+end_time = 1.0
+substeps = 5
+  [[step.motion]]
+  node = "B.start"
+  displacement = [0.0, 0.0, -0.003]
+  [[step.motion]]
+  node = "B.end"
+  displacement = [0.0, 0.0, -0.003]
+[[step]]
+name = "drag"
+end_time = 2.0
+substeps = 160
+  [[step.motion]]
+  node = "B.start"
+  displacement = [0.08715574274765818, 0.0, 0.0]
+  [[step.motion]]
+  node = "B.end"
+  displacement = [0.08715574274765818, 0.0, 0.0]
+[contact]
+formulation = "msms"
+penalty = 1.0e8
+)";
+  const Scene scene = parse_scene(text, "convex_element_end");
+  const ContactRun run = solve_with_contact(scene);
+  ASSERT_TRUE(run.result.converged) << run.result.failure;
+  ASSERT_EQ(run.substeps.size(), 165u);
+  const SlidingMeasurements m = measure_sliding(run);
+  EXPECT_EQ(m.first_contact_substep, 3);
+  EXPECT_EQ(m.wrong_count_substeps, 0) << "sub-steps without exactly one contact:" << m.wrong_counts;
+  EXPECT_EQ(m.elements_a, (std::set<int>{3, 4}));
+  EXPECT_LT(m.largest_relative_jump, 0.05);
+}
+
 // ---------------------------------------------------------------------------
 // 3. Commit / rollback of the per-pair history.
 
@@ -560,39 +647,3 @@ TEST(ContactFactoryTest, RejectsNonPositivePenaltyAndUnknownFormulation) {
 
 }  // namespace
 }  // namespace bc
-// DIAG-BEGIN
-namespace bc { namespace {
-TEST(Diag, Print) {
-  const std::string file = scene_path("stress/sliding_across_elements.toml");
-  for (int variant = 0; variant < 2; ++variant) {
-    std::string text = read_text(file);
-    const std::string drag = variant == 0 ? "[0.0999, 0.0, 0.0]" : "[0.0, 0.0499, 0.0]";
-    const std::string sweep = variant == 0 ? "[0.0002, 0.0, 0.0]" : "[0.0, 0.0002, 0.0]";
-    if (variant == 1) {
-      text = replace_once(text, "start = [0.6, -0.25, 0.042]", "start = [0.65, -0.25, 0.042]");
-      text = replace_once(text, "end = [0.6, 0.25, 0.042]", "end = [0.65, 0.25, 0.042]");
-    }
-    text = replace_once(text, "substeps = 70", "substeps = 20");
-    for (int e = 0; e < 2; ++e) text = replace_once(text, "displacement = [0.35, 0.0, 0.0]", "displacement = " + drag);
-    text += "\n";
-    // append sweep step
-    std::string extra = "[[step]]\nname = \"sweep\"\nend_time = 3.0\nsubsteps = 200\nadaptive = true\n\n  [[step.motion]]\n  node = \"B.start\"\n  displacement = " + sweep + "\n\n  [[step.motion]]\n  node = \"B.end\"\n  displacement = " + sweep + "\n";
-    const std::size_t at = text.find("[contact]");
-    text.insert(at, extra);
-    const Scene scene = parse_scene(text, file);
-    const ContactRun run = solve_with_contact(scene);
-    std::printf("variant %d conv %d subs %zu bis %d fail %s\n", variant, run.result.converged, run.substeps.size(), run.result.bisections, run.result.failure.c_str());
-    for (const auto& sn : run.substeps) {
-      if (sn.record.time < 2.0) continue;
-      const double pos = (sn.record.time - 2.0) * 2e-4 - 1e-4;
-      std::printf("v%d pos %+.3e it %d bis %d n %zu F %.3f", variant, pos, sn.record.iterations, sn.record.bisections, sn.reports.size(), total_force_on_a(sn.reports).norm());
-      for (const auto& r : sn.reports) std::printf(" [A%d B%d z %.6f %.6f]", r.element_a, r.element_b, r.zeta_a, r.zeta_b);
-      std::printf("\n");
-    }
-    const auto& st = run.statistics;
-    for (int k = 0; k < kLocalStatusCount; ++k) std::printf(" %s=%ld", std::string(to_string(static_cast<LocalStatus>(k))).c_str(), st.status_counts[k]);
-    std::printf("\n");
-  }
-}
-}}
-// DIAG-END
