@@ -112,6 +112,7 @@ struct StepConstraints {
   std::vector<char> constrained;  // per global DOF
   std::vector<int> free_index;    // global DOF → reduced index, −1 if constrained
   int free_count = 0;
+  int id = 0;                     // distinguishes the constraint sets of a run
 };
 
 StepConstraints constraints_of(const Model& model, const LoadStep& step) {
@@ -203,7 +204,8 @@ class Solver {
 
  private:
   bool run_step(const LoadStep& step, double step_start) {
-    const StepConstraints constraints = constraints_of(model_, step);
+    StepConstraints constraints = constraints_of(model_, step);
+    constraints.id = ++constraint_sets_;
     const double span = step.end_time - step_start;
     const double nominal = span / step.substeps;
     double dt = nominal;
@@ -340,23 +342,60 @@ class Solver {
 
   bool solve_increment(const StepConstraints& constraints, Eigen::VectorXd& delta) {
     const auto start = Clock::now();
-    reduced_triplets_.clear();
-    reduced_triplets_.reserve(assembly_.triplets().size());
-    for (const auto& t : assembly_.triplets()) {
-      const int row = constraints.free_index[t.row()];
-      const int col = constraints.free_index[t.col()];
-      if (row >= 0 && col >= 0) reduced_triplets_.emplace_back(row, col, t.value());
-    }
-    Eigen::SparseMatrix<double> reduced(constraints.free_count, constraints.free_count);
-    reduced.setFromTriplets(reduced_triplets_.begin(), reduced_triplets_.end());
+    fill_reduced_matrix(constraints);
     Eigen::VectorXd rhs(constraints.free_count);
     for (int dof = 0; dof < model_.dof_count(); ++dof) {
       const int r = constraints.free_index[dof];
       if (r >= 0) rhs[r] = -assembly_.residual()[dof];
     }
-    const bool ok = linear_solver_.factorize(reduced) && linear_solver_.solve(rhs, delta);
+    const bool ok = linear_solver_.factorize(reduced_) && linear_solver_.solve(rhs, delta);
     result_.linear_solve_time_s += seconds_since(start);
     return ok;
+  }
+
+  // The reduced (free-DOF) tangent. While the assembled entries come in the same
+  // sequence of (row, column) as last time and the constraints are the same, the
+  // values are scattered into the stored pattern through a cached slot map;
+  // otherwise the matrix is rebuilt from triplets and the map recomputed.
+  void fill_reduced_matrix(const StepConstraints& constraints) {
+    const auto& triplets = assembly_.triplets();
+    bool same = constraints.id == pattern_constraints_ && triplets.size() == pattern_rows_.size();
+    for (std::size_t k = 0; same && k < triplets.size(); ++k) {
+      same = triplets[k].row() == pattern_rows_[k] && triplets[k].col() == pattern_cols_[k];
+    }
+    if (same) {
+      double* values = reduced_.valuePtr();
+      std::fill(values, values + reduced_.nonZeros(), 0.0);
+      for (std::size_t k = 0; k < triplets.size(); ++k) {
+        if (pattern_slots_[k] >= 0) values[pattern_slots_[k]] += triplets[k].value();
+      }
+      return;
+    }
+    reduced_triplets_.clear();
+    reduced_triplets_.reserve(triplets.size());
+    pattern_rows_.resize(triplets.size());
+    pattern_cols_.resize(triplets.size());
+    for (std::size_t k = 0; k < triplets.size(); ++k) {
+      const auto& t = triplets[k];
+      pattern_rows_[k] = t.row();
+      pattern_cols_[k] = t.col();
+      const int row = constraints.free_index[t.row()];
+      const int col = constraints.free_index[t.col()];
+      if (row >= 0 && col >= 0) reduced_triplets_.emplace_back(row, col, t.value());
+    }
+    reduced_.resize(constraints.free_count, constraints.free_count);
+    reduced_.setFromTriplets(reduced_triplets_.begin(), reduced_triplets_.end());
+    reduced_.makeCompressed();
+    pattern_slots_.assign(triplets.size(), -1);
+    for (std::size_t k = 0; k < triplets.size(); ++k) {
+      const int row = constraints.free_index[triplets[k].row()];
+      const int col = constraints.free_index[triplets[k].col()];
+      if (row < 0 || col < 0) continue;
+      const int* begin = reduced_.innerIndexPtr() + reduced_.outerIndexPtr()[col];
+      const int* end = reduced_.innerIndexPtr() + reduced_.outerIndexPtr()[col + 1];
+      pattern_slots_[k] = static_cast<int>(std::lower_bound(begin, end, row) - reduced_.innerIndexPtr());
+    }
+    pattern_constraints_ = constraints.id;
   }
 
   void finish_substep(const StepConstraints& constraints, double time, int iterations,
@@ -398,6 +437,10 @@ class Solver {
   SystemAssembly assembly_;
   SymmetricLinearSolver linear_solver_;
   std::vector<Eigen::Triplet<double>> reduced_triplets_;
+  Eigen::SparseMatrix<double> reduced_;
+  std::vector<int> pattern_rows_, pattern_cols_, pattern_slots_;
+  int pattern_constraints_ = 0;
+  int constraint_sets_ = 0;
   double size_;
   double roundoff_;
   SolveResult result_;

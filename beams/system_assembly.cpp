@@ -22,8 +22,7 @@ void SystemAssembly::add(std::span<const int> dofs, const Eigen::Ref<const Eigen
   const Eigen::Index size = static_cast<Eigen::Index>(dofs.size());
   for (Eigen::Index j = 0; j < size; ++j) {
     for (Eigen::Index i = 0; i < size; ++i) {
-      const double value = k(i, j);
-      if (value != 0.0) triplets_.emplace_back(dofs[i], dofs[j], value);
+      triplets_.emplace_back(dofs[i], dofs[j], k(i, j));
     }
   }
 }

@@ -23,6 +23,9 @@ class SystemAssembly {
 
   /// Add a residual block r and (if assembling the tangent) a tangent block K
   /// at the global DOFs `dofs`. Sizes: r has dofs.size() rows, K is square.
+  /// Every entry of K is kept (zeros too), so the sequence of tangent entries
+  /// depends only on which blocks are added, not on the state: the solver reuses
+  /// the sparsity pattern while that sequence is unchanged.
   void add(std::span<const int> dofs, const Eigen::Ref<const Eigen::VectorXd>& r,
            const Eigen::Ref<const Eigen::MatrixXd>& k);
   void add_residual(std::span<const int> dofs, const Eigen::Ref<const Eigen::VectorXd>& r);
