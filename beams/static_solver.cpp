@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -153,9 +154,11 @@ double apply_prescribed(const LoadStep& step, double fraction, ModelState& state
   return largest_angle;
 }
 
-// Round-off level of the residual: element forces are differences of terms of
-// size E A × strain, so a residual below ~1e-13 E A cannot be reduced further.
-double roundoff_force(const Model& model) {
+// Round-off level of the residual. Element forces are E A × strain, and a strain
+// computed from node positions of size X over an element of length h carries an
+// error of about ε X / h; so a residual below 16 ε E A X / h cannot be reduced
+// further (X: model size, h: shortest element, ε: machine epsilon).
+double roundoff_force(const Model& model, double size) {
   double stiffness = 0.0;
   for (const Beam& beam : model.beams) {
     const SuperellipseSection& section = model.sections[beam.section].section;
@@ -163,7 +166,15 @@ double roundoff_force(const Model& model) {
     stiffness = std::max({stiffness, material.youngs_modulus * section.area(),
                           material.shear_modulus() * section.shear_area()});
   }
-  return 1e-13 * stiffness;
+  double shortest = std::numeric_limits<double>::infinity();
+  for (const Element& element : model.elements) {
+    const double length = (model.nodes[element.nodes[1]].reference_position -
+                           model.nodes[element.nodes[0]].reference_position)
+                              .norm();
+    if (length > 0.0) shortest = std::min(shortest, length);
+  }
+  if (!std::isfinite(shortest)) shortest = size;
+  return 16.0 * std::numeric_limits<double>::epsilon() * stiffness * size / shortest;
 }
 
 double model_size(const Model& model) {
@@ -187,7 +198,7 @@ class Solver {
   Solver(const Model& model, ModelState& state, ForceContribution* contact,
          const SolveObserver& observer)
       : model_(model), state_(state), contact_(contact), observer_(observer),
-        assembly_(model.dof_count()), size_(model_size(model)), roundoff_(roundoff_force(model)) {}
+        assembly_(model.dof_count()), size_(model_size(model)), roundoff_(roundoff_force(model, size_)) {}
 
   SolveResult run() {
     double step_start = 0.0;

@@ -7,8 +7,9 @@
 //   D-error = max-norm of the DOF increment of the iteration [m, rad]
 // A sub-step converges when L-error ≤ tol and D-error ≤ increment_tolerance ·
 // model size, or when L-error ≤ 1e-3 tol, where tol = max(residual_tolerance,
-// relative_tolerance · largest residual entry including reactions, 1e-13 · largest
-// section stiffness E A or G A_s: the round-off level of the element forces). A sub-step fails on NaN/Inf, on the
+// relative_tolerance · largest residual entry including reactions, 16 ε E A X / h:
+// the round-off level of the element forces, with E A the largest section
+// stiffness, X the model size and h the shortest element). A sub-step fails on NaN/Inf, on the
 // iteration cap, on a failed force contribution or on a singular tangent.
 #pragma once
 
