@@ -31,22 +31,12 @@ Model woven_fibres(int fibres_each_way) {
   return model;
 }
 
-ModelState rest_state(const Model& model) {
-  ModelState state;
-  for (const Node& node : model.nodes) {
-    state.position_converged.push_back(node.reference_position);
-    state.rotation_converged.push_back(node.reference_rotation);
-    state.rotation_total.push_back(Vec3::Zero());
-  }
-  state.increment = Eigen::VectorXd::Zero(model.dof_count());
-  return state;
-}
 
 void BM_BroadPhaseUpdateWeave(benchmark::State& bench) {
   const int fibres = static_cast<int>(bench.range(0));
   const Model model = woven_fibres(fibres);
   BroadPhase broad_phase(model, 0.02);
-  const ModelState rest = rest_state(model);
+  const ModelState rest = initial_state(model);
   ModelState perturbed = rest;
   std::mt19937 generator(42);
   std::uniform_real_distribution<double> jiggle(-0.01, 0.01);
@@ -68,7 +58,7 @@ void BM_BroadPhaseMovedBeyondMargin(benchmark::State& bench) {
   const int fibres = static_cast<int>(bench.range(0));
   const Model model = woven_fibres(fibres);
   const BroadPhase broad_phase(model, 0.02);
-  const ModelState rest = rest_state(model);
+  const ModelState rest = initial_state(model);
   for (auto _ : bench) benchmark::DoNotOptimize(broad_phase.moved_beyond_margin(model, rest));
   bench.counters["nodes"] = static_cast<double>(model.nodes.size());
 }

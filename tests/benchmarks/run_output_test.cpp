@@ -71,17 +71,6 @@ Scene make_scene(int vtk_every = 2) {
   return scene;
 }
 
-/// The reference configuration as a committed state, built by hand.
-ModelState make_state(const Model& model) {
-  ModelState state;
-  for (const Node& node : model.nodes) {
-    state.position_converged.push_back(node.reference_position);
-    state.rotation_converged.push_back(node.reference_rotation);
-    state.rotation_total.push_back(Vec3::Zero());
-  }
-  state.increment = Eigen::VectorXd::Zero(model.dof_count());
-  return state;
-}
 
 ContactReport make_contact(int element_a, double gap, LocalStatus status) {
   ContactReport contact;
@@ -226,7 +215,7 @@ SolveResult converged_result(int substeps, double final_time) {
 void record_three_substeps(RunRecorder& recorder, const Model& model) {
   const std::vector<int> iterations{3, 2, 4};
   const std::vector<NodeReaction> reactions(model.nodes.size());
-  ModelState state = make_state(model);
+  ModelState state = initial_state(model);
   for (int s = 1; s <= 3; ++s) {
     const double time = 0.25 * s;
     for (int i = 1; i <= iterations[s - 1]; ++i) {
@@ -280,7 +269,7 @@ TEST(RunRecorder, MonitorRowsHoldDisplacementRotationAndReactions) {
   const fs::path dir = fresh_directory("monitors");
   RunRecorder recorder(scene, dir, "none");
 
-  ModelState state = make_state(model);
+  ModelState state = initial_state(model);
   const Vec3 tip_displacement(0.1, -0.2, 0.3125);
   const Vec3 tip_rotation(0.01, 0.02, -3.0 * std::numbers::pi);
   state.position_converged[4] += tip_displacement;
@@ -317,7 +306,7 @@ TEST(RunRecorder, ContactRowsNameBeamsAndStatus) {
   const fs::path dir = fresh_directory("contacts");
   RunRecorder recorder(scene, dir, "point_to_point");
   const ContactReport contact = make_contact(1, -2.5e-5, LocalStatus::near_parallel);
-  recorder.record_substep({1, 0.125, 2, true, 0}, make_state(model),
+  recorder.record_substep({1, 0.125, 2, true, 0}, initial_state(model),
                           std::vector<NodeReaction>(model.nodes.size()), {contact});
   recorder.finish(converged_result(1, 0.125), nullptr, 0.1);
 
@@ -423,14 +412,14 @@ TEST(RunRecorder, NonFiniteValuesAreNotWrittenAndAreCounted) {
   recorder.record_iteration({1, 0.5, 2, nan, 0.01});  // dropped: 1
   recorder.record_iteration({1, 0.5, 3, 1e-9, 1e-12});
 
-  const ModelState state = make_state(model);
+  const ModelState state = initial_state(model);
   std::vector<NodeReaction> reactions(model.nodes.size());
   reactions[0].moment.y() = -inf;  // monitored node "root": monitor row dropped: 1
   const ContactReport good = make_contact(0, -1e-5, LocalStatus::converged);
   ContactReport bad = make_contact(1, nan, LocalStatus::converged);  // dropped: 1
   recorder.record_substep({1, 0.5, 3, true, 0}, state, reactions, {good, bad});
 
-  ModelState broken = make_state(model);
+  ModelState broken = initial_state(model);
   broken.position_converged[5].x() = nan;  // unmonitored node: only the VTU is dropped: 1
   recorder.record_substep({2, 1.0, 1, true, 0}, broken,
                           std::vector<NodeReaction>(model.nodes.size()), {});
@@ -466,7 +455,7 @@ TEST(RunRecorder, VtuPointAndCellCountsMatchTheTessellation) {
   RunRecorder recorder(scene, dir, "msms");
   const std::vector<ContactReport> contacts{make_contact(0, -1e-4, LocalStatus::converged),
                                             make_contact(1, -3e-4, LocalStatus::converged)};
-  recorder.record_substep({1, 0.5, 2, true, 0}, make_state(model),
+  recorder.record_substep({1, 0.5, 2, true, 0}, initial_state(model),
                           std::vector<NodeReaction>(model.nodes.size()), contacts);
   recorder.finish(converged_result(1, 0.5), nullptr, 0.1);
 
@@ -592,7 +581,7 @@ TEST(RunRecorder, VtuFollowsTranslationAndRotationOfTheNodes) {
   const fs::path dir = fresh_directory("vtu_motion");
   RunRecorder recorder(scene, dir, "none");
 
-  ModelState state = make_state(model);
+  ModelState state = initial_state(model);
   const Vec3 shift(0.25, -0.5, 2.0);
   for (Vec3& x : state.position_converged) x += shift;
   // Turn the end B (node 6) of "upper" by 90° about the beam axis (global y): its local
@@ -636,7 +625,7 @@ TEST(RunRecorder, WritesEveryKthStepTheFirstAndTheLastAndLeavesNoTemporaries) {
   const Model& model = scene.model;
   const fs::path dir = fresh_directory("pvd");
   RunRecorder recorder(scene, dir, "msms");
-  const ModelState state = make_state(model);
+  const ModelState state = initial_state(model);
   const std::vector<NodeReaction> reactions(model.nodes.size());
   for (int s = 1; s <= 5; ++s) {
     recorder.record_substep({s, 0.2 * s, 1, true, 0}, state, reactions, {});
@@ -679,7 +668,7 @@ TEST(RunRecorder, WithoutVtkWritesNoVtkFiles) {
   scene.output.vtk = false;
   const fs::path dir = fresh_directory("no_vtk");
   RunRecorder recorder(scene, dir, "none");
-  recorder.record_substep({1, 1.0, 1, true, 0}, make_state(scene.model),
+  recorder.record_substep({1, 1.0, 1, true, 0}, initial_state(scene.model),
                           std::vector<NodeReaction>(scene.model.nodes.size()), {});
   recorder.finish(converged_result(1, 1.0), nullptr, 0.1);
   EXPECT_FALSE(fs::exists(dir / "vtk"));
@@ -695,7 +684,7 @@ TEST(RunRecorder, RejectsMisuse) {
 
   const Scene scene = make_scene();
   RunRecorder recorder(scene, fresh_directory("misuse"), "msms");
-  const ModelState state = make_state(scene.model);
+  const ModelState state = initial_state(scene.model);
   EXPECT_THROW(
       recorder.record_substep({1, 1.0, 1, true, 0}, state, std::vector<NodeReaction>(3), {}),
       std::invalid_argument);

@@ -16,18 +16,6 @@
 namespace bc {
 namespace {
 
-// Rest state: x⁰ = X, Q⁰ = reference rotation, u = α = 0 (built here so the test
-// depends on nothing but ModelState's accessors).
-ModelState rest_state(const Model& model) {
-  ModelState state;
-  for (const Node& node : model.nodes) {
-    state.position_converged.push_back(node.reference_position);
-    state.rotation_converged.push_back(node.reference_rotation);
-    state.rotation_total.push_back(Vec3::Zero());
-  }
-  state.increment = Eigen::VectorXd::Zero(model.dof_count());
-  return state;
-}
 
 void displace_beam(const Model& model, int beam, const Vec3& displacement, ModelState& state) {
   for (const int node : model.beams[beam].nodes) {
@@ -128,7 +116,7 @@ TEST(BroadPhase, ElementsSharingANodeAreNotCandidates) {
 TEST(BroadPhase, CandidatesFollowTheMotionOfABeam) {
   const Model model = crossing_cantilevers(0.3);
   BroadPhase broad_phase(model, 0.05);
-  ModelState state = rest_state(model);
+  ModelState state = initial_state(model);
   ASSERT_EQ(broad_phase.candidates(), cross_pairs(10, 14, 10, 14));
 
   // BD moved by −1 along x crosses AC at x = 1.5: AC elements 5..9 come within 0.05
@@ -149,7 +137,7 @@ TEST(BroadPhase, CandidatesFollowTheMotionOfABeam) {
 TEST(BroadPhase, MovedBeyondMarginComparesNodeMotionWithHalfTheMargin) {
   const Model model = crossing_cantilevers(0.3);
   BroadPhase broad_phase(model, 0.05);
-  ModelState state = rest_state(model);
+  ModelState state = initial_state(model);
   EXPECT_FALSE(broad_phase.moved_beyond_margin(model, state));
 
   const int node = model.beams[0].nodes[7];
@@ -179,7 +167,7 @@ TEST(BroadPhase, MovedBeyondMarginComparesNodeMotionWithHalfTheMargin) {
 
   // With margin 0 any motion counts.
   const BroadPhase zero_margin(model, 0.0);
-  ModelState barely = rest_state(model);
+  ModelState barely = initial_state(model);
   EXPECT_FALSE(zero_margin.moved_beyond_margin(model, barely));
   barely.increment(kDofsPerNode * node) = 1e-12;
   EXPECT_TRUE(zero_margin.moved_beyond_margin(model, barely));
@@ -199,7 +187,7 @@ TEST(BroadPhase, BoxEnclosesTheMiddleNodeOfQuadraticElements) {
     return std::find(c.begin(), c.end(), CandidatePair{e, f}) != c.end();
   };
   EXPECT_FALSE(has_pair(0, hover_element));
-  ModelState state = rest_state(model);
+  ModelState state = initial_state(model);
   const int middle = model.elements[0].nodes[2];
   state.increment.segment<3>(kDofsPerNode * middle) = Vec3(0.0, 0.0, 1.0);
   broad_phase.update(model, state);
@@ -223,7 +211,7 @@ TEST(BroadPhase, RandomCloudMatchesBruteForceBoxOverlap) {
     const Vec3 end = start + Vec3(offset(generator), offset(generator), offset(generator)) * 4.0;
     add_straight_beam(model, "b", start, end, 10, ElementType::linear, beam % 3, 0, Vec3(1.0, 2.0, 3.0));
   }
-  ModelState state = rest_state(model);
+  ModelState state = initial_state(model);
   std::uniform_real_distribution<double> jiggle(-0.05, 0.05);
   for (int k = 0; k < state.increment.size(); ++k) state.increment(k) = jiggle(generator);
 
@@ -262,7 +250,7 @@ TEST(BroadPhase, RejectsBadInput) {
   Model bigger = other;
   add_straight_beam(bigger, "extra", Vec3::Zero(), Vec3::UnitX(), 2, ElementType::linear, 0, 0,
                     Vec3::UnitZ());
-  EXPECT_THROW(broad_phase.update(bigger, rest_state(bigger)), std::invalid_argument);
+  EXPECT_THROW(broad_phase.update(bigger, initial_state(bigger)), std::invalid_argument);
 }
 
 }  // namespace
