@@ -140,6 +140,7 @@ void ElementPairContact::evaluate(const Model& model, const ModelState& state, c
   const auto found = trial_history_.find(pair_key);
   const PairHistory* previous = found == trial_history_.end() ? nullptr : &found->second;
   const bool was_penetrating = previous != nullptr && previous->penetrating;
+  const bool carried_before = previous != nullptr && previous->carried;
   const PairHistory before = was_penetrating ? *previous : PairHistory{};
   evaluation_.reset();
   evaluate_pair(model, state, pair, previous, with_tangent, evaluation_);
@@ -155,7 +156,7 @@ void ElementPairContact::evaluate(const Model& model, const ModelState& state, c
     const CandidatePair neighbour = hand_over(model, pair, before, evaluation_.history.coordinates);
     if (neighbour.element_a >= 0) handed_to.push_back(neighbour);
   }
-  if (evaluation_.contributes) contributions_.push_back(Contribution{pair, evaluation_});
+  if (evaluation_.contributes) contributions_.push_back(Contribution{pair, evaluation_, carried_before});
 }
 
 bool ElementPairContact::assemble(const Model& model, const ModelState& state,
@@ -211,16 +212,21 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
         continue;
       }
       const double over_p = overshoot(p.evaluation.history), over_q = overshoot(q.evaluation.history);
-      const bool keep_p = over_p != over_q ? over_p < over_q
-                                           : p.evaluation.penetration >= q.evaluation.penetration;
-      const std::size_t dropped = keep_p ? j : i;
-      kept[dropped] = 0;
-      trial_history_[key(contributions_[dropped].pair)].penetrating = false;
+      bool keep_p;
+      if (over_p != over_q) {
+        keep_p = over_p < over_q;
+      } else if (p.carried_before != q.carried_before) {
+        keep_p = p.carried_before;
+      } else {
+        keep_p = p.evaluation.penetration >= q.evaluation.penetration;
+      }
+      kept[keep_p ? j : i] = 0;
     }
   }
 
   // 3. Assemble the kept contributions.
   for (std::size_t i = 0; i < contributions_.size(); ++i) {
+    trial_history_[key(contributions_[i].pair)].carried = kept[i] != 0;
     if (!kept[i]) continue;
     const Contribution& c = contributions_[i];
     const PairEvaluation& e = c.evaluation;

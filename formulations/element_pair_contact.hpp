@@ -17,8 +17,10 @@
 // contact of its own, and evaluates it in the same pass (again, if it came earlier
 // in the candidate list), so no Newton iteration sees the contact vanish. Then,
 // among neighbouring pairs whose points coincide, exactly one is kept: one whose
-// point is inside its elements (the deepest), else the one overshooting least
-// (a convex element end). So a contact is neither lost nor counted twice.
+// point is inside its elements, else the one overshooting least (a convex element
+// end); between equals, the pair that carried the contact before keeps it (so the
+// choice does not flip between iterations), else the deeper. So a contact is
+// neither lost nor counted twice.
 #pragma once
 
 #include <array>
@@ -47,6 +49,7 @@ struct PairHistory {
   bool has_coordinates = false;
   bool penetrating = false;  ///< the pair was in contact (negative gap)
   Vec3 normal = Vec3::Zero();  ///< last contact normal, for sign tracking
+  bool carried = false;  ///< the manager assembled this pair's contact last time (set by the manager)
 };
 
 /// What evaluate_pair() returns for one pair.
@@ -101,6 +104,7 @@ class ElementPairContact : public ContactFormulation {
   struct Contribution {
     CandidatePair pair;
     PairEvaluation evaluation;
+    bool carried_before = false;  ///< the pair carried the contact at its previous evaluation
   };
   std::vector<Contribution> contributions_;
   bool evaluation_failed_ = false;

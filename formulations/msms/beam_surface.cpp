@@ -79,13 +79,17 @@ Matrix3x12 BeamSurface::dof_jacobian(const SurfacePoint& point) const {
   return jacobian;
 }
 
+Mat3 BeamSurface::contracted_rotation_hessian(const SurfacePoint& point, const Vec3& w,
+                                              int node) const {
+  const double shape = node == 0 ? shape_1(point.zeta) : shape_2(point.zeta);
+  const Vec3 v = nodes_.rotation_converged[node] * point.section.c;
+  return shape * rotated_vector_hessian(nodes_.alpha[node], v, w);
+}
+
 Matrix12 BeamSurface::contracted_dof_hessian(const SurfacePoint& point, const Vec3& w) const {
   Matrix12 hessian = Matrix12::Zero();
-  const double shape[2] = {shape_1(point.zeta), shape_2(point.zeta)};
   for (int i = 0; i < 2; ++i) {
-    const Vec3 v = nodes_.rotation_converged[i] * point.section.c;
-    hessian.block<3, 3>(6 * i + 3, 6 * i + 3) =
-        shape[i] * rotated_vector_hessian(nodes_.alpha[i], v, w);
+    hessian.block<3, 3>(6 * i + 3, 6 * i + 3) = contracted_rotation_hessian(point, w, i);
   }
   return hessian;
 }

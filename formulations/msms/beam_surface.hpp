@@ -87,6 +87,9 @@ class BeamSurface {
   Matrix3x12 dof_jacobian(const SurfacePoint& point) const;
   /// ∂²(w·Γ)/∂d_e² (12×12, symmetric) for a fixed vector w.
   Matrix12 contracted_dof_hessian(const SurfacePoint& point, const Vec3& w) const;
+  /// Its only non-zero blocks: ∂²(w·Γ)/∂α_i² (3×3, symmetric), end node i ∈ {0, 1},
+  /// at rows/columns 6 i + 3 … 6 i + 5 of contracted_dof_hessian.
+  Mat3 contracted_rotation_hessian(const SurfacePoint& point, const Vec3& w, int node) const;
   /// ∂²(w·Γ)/∂c∂d_e (2×12; row 0: ∂/∂ζ, row 1: ∂/∂θ) for a fixed vector w.
   Matrix2x12 contracted_mixed_hessian(const SurfacePoint& point, const Vec3& w) const;
 

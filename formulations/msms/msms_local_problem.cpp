@@ -16,6 +16,9 @@ using Mat4 = Eigen::Matrix4d;
 constexpr double kMaxZetaStep = 0.5;
 constexpr double kMaxThetaStep = 0.5;     // rad
 constexpr double kZetaEscape = 4.0;       // |ζ| beyond this: the point has left the element
+constexpr double kOutsideMargin = 0.25;   // |ζ| > 1 + zeta_tolerance + this, moving outwards: left
+constexpr double kOutsideSlack = 1e-3;    // |ζ| > 1 + zeta_tolerance + this: an iterate outside
+constexpr int kMaxOutsideIterations = 8;  // consecutive minimization iterates outside: stop
 constexpr double kArmijo = 1e-4;
 constexpr int kMaxBacktracks = 40;
 constexpr double kAntiParallel = 1e-6;    // n_A·n_B ≤ −1 + this: normals anti-parallel
@@ -30,9 +33,7 @@ struct Context {
   double section_size;  // ℓ
 };
 
-double section_size(const BeamSurface& a, const BeamSurface& b) {
-  return std::max({a.section().a(), a.section().b(), b.section().a(), b.section().b()});
-}
+double section_size(const BeamSurface& a, const BeamSurface& b) { return msms_section_size(a, b); }
 
 Vec4 wrapped(Vec4 c) {
   c[1] = wrap_angle(c[1]);
@@ -40,12 +41,7 @@ Vec4 wrapped(Vec4 c) {
   return c;
 }
 
-// D = diag(1/|∂g/∂c_i|).
-Vec4 column_scaling(const MsmsLocalEvaluation& ev) {
-  Vec4 d;
-  for (int i = 0; i < 4; ++i) d[i] = 1.0 / std::max(ev.jacobian.col(i).norm(), 1e-300);
-  return d;
-}
+Vec4 column_scaling(const MsmsLocalEvaluation& ev) { return msms_column_scaling(ev); }
 
 double residual_tolerance(const Context& ctx, const MsmsLocalEvaluation& ev) {
   return std::max(ctx.options.tolerance * ctx.section_size,
@@ -63,6 +59,18 @@ bool finite(const MsmsLocalEvaluation& ev) {
 
 bool escaped(const Vec4& c) { return std::abs(c[0]) > kZetaEscape || std::abs(c[2]) > kZetaEscape; }
 
+// The step from `previous` to `next` runs out of an element: some |ζ| beyond
+// 1 + kOutsideMargin and growing (header comment, "Leaving the element").
+bool leaving_element(const MsmsLocalOptions& options, const Vec4& previous, const Vec4& next) {
+  const double limit = 1.0 + options.zeta_tolerance + kOutsideMargin;
+  for (int k : {0, 2}) {
+    if (std::abs(next[k]) > limit && std::abs(next[k]) > std::abs(previous[k])) return true;
+  }
+  return false;
+}
+
+bool beyond(const Vec4& c, double limit) { return std::abs(c[0]) > limit || std::abs(c[2]) > limit; }
+
 // Scale a step so that |Δζ| ≤ 0.5 and |Δθ| ≤ 0.5 rad (direction kept).
 Vec4 bounded_step(const Vec4& step) {
   const double zeta_ratio = std::max(std::abs(step[0]), std::abs(step[2])) / kMaxZetaStep;
@@ -77,6 +85,25 @@ double objective(const Context& ctx, const Vec4& c) {
 
 bool intersecting(const Context& ctx, const MsmsLocalEvaluation& ev) {
   return ev.g.norm() <= ctx.options.intersection_tolerance * ctx.section_size;
+}
+
+// Penetration plausibility: is `point` inside A's section plane cut at ζ? The local
+// coordinates l = Q_A(ζ)⁻¹ (point − x_A(ζ)) must satisfy |l1/a|ⁿ + |l2/b|ⁿ < 1.
+// A critical point with s < 0 is a penetration only if Γ_B is inside A there; the
+// far-side critical points (A's back against B's back, also with s < 0 and
+// anti-parallel normals) fail this test.
+bool inside_section(const BeamSurface& surface, double zeta, const Vec3& point) {
+  const Vec3 local = surface.interpolated_frame(zeta).partialPivLu().solve(point - surface.axis_point(zeta));
+  const SuperellipseSection& section = surface.section();
+  return std::pow(std::abs(local[0] / section.a()), section.n()) +
+             std::pow(std::abs(local[1] / section.b()), section.n()) <
+         1.0;
+}
+
+bool is_penetrating_contact(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev) {
+  const Vec3 normal_a = BeamSurface::outward_normal(ev.a);
+  return -ev.g.dot(normal_a) < 0.0 && normal_a.dot(BeamSurface::outward_normal(ev.b)) < 0.0 &&
+         inside_section(ctx.a, c[0], ev.b.position);
 }
 
 // Move from a saddle of f along the physical direction `direction` (either sign),
@@ -98,6 +125,7 @@ bool leave_saddle(const Context& ctx, Vec4& c, const Vec4& direction, double f0)
 // Step 1: safeguarded minimization of f (shifted Newton, step bound, Armijo).
 PhaseOutcome minimize_distance(const Context& ctx, Vec4& c, int& iterations,
                                MsmsLocalEvaluation& ev) {
+  int outside_iterations = 0;
   for (int it = 0;; ++it) {
     ev = evaluate_msms_local(ctx.a, ctx.b, c);
     if (!finite(ev)) return PhaseOutcome::failed;
@@ -112,13 +140,11 @@ PhaseOutcome minimize_distance(const Context& ctx, Vec4& c, int& iterations,
       // A critical point that is not a minimum. With s < 0 and opposed normals it is
       // the penetrating saddle (accepted); otherwise leave it along the most
       // negative curvature.
-      const Vec3 normal_a = BeamSurface::outward_normal(ev.a);
-      const bool penetrating_saddle = -ev.g.dot(normal_a) < 0.0 &&
-                                      normal_a.dot(BeamSurface::outward_normal(ev.b)) < 0.0;
-      const Eigen::SelfAdjointEigenSolver<Mat4> eig(hs);
-      if (penetrating_saddle || eig.eigenvalues()[0] >= -1e-10 || it >= ctx.options.max_iterations) {
+      if (is_penetrating_contact(ctx, c, ev) || it >= ctx.options.max_iterations) {
         return PhaseOutcome::converged;
       }
+      const Eigen::SelfAdjointEigenSolver<Mat4> eig(hs);
+      if (eig.eigenvalues()[0] >= -1e-10) return PhaseOutcome::converged;
       if (!leave_saddle(ctx, c, d.cwiseProduct(Vec4(eig.eigenvectors().col(0))), 0.5 * ev.g.squaredNorm())) {
         return PhaseOutcome::converged;
       }
@@ -127,6 +153,10 @@ PhaseOutcome minimize_distance(const Context& ctx, Vec4& c, int& iterations,
     }
     if (it >= ctx.options.max_iterations) return PhaseOutcome::failed;
     if (escaped(c)) return PhaseOutcome::escaped;
+    // An iterate inside the other body: the minimization would only slide into the
+    // intersection curve (slowly when the surfaces are nearly tangent); the wanted
+    // root is the penetrating saddle (step 2b).
+    if (it > 0 && is_penetrating_contact(ctx, c, ev)) return PhaseOutcome::intersection;
 
     const Vec4 rs = d.cwiseProduct(ev.residual);
     Vec4 step_scaled;
@@ -150,9 +180,27 @@ PhaseOutcome minimize_distance(const Context& ctx, Vec4& c, int& iterations,
         break;
       }
     }
-    if (!accepted) return PhaseOutcome::failed;
-    c = wrapped(c + t * step);
+    if (!accepted) {
+      // Next to a minimum the decrease of f drowns in round-off: take the full
+      // Newton step if H is positive definite and it reduces the scaled residual.
+      if (!positive_definite) return PhaseOutcome::failed;
+      const MsmsLocalEvaluation trial = evaluate_msms_local(ctx.a, ctx.b, c + step);
+      if (!(column_scaling(trial).cwiseProduct(trial.residual).cwiseAbs().maxCoeff() <
+            rs.cwiseAbs().maxCoeff())) {
+        return PhaseOutcome::failed;
+      }
+      t = 1.0;
+    }
+    const Vec4 next = wrapped(c + t * step);
+    const bool leaving = leaving_element(ctx.options, c, next);
+    outside_iterations =
+        beyond(next, 1.0 + ctx.options.zeta_tolerance + kOutsideSlack) ? outside_iterations + 1 : 0;
+    c = next;
     ++iterations;
+    if (leaving || outside_iterations >= kMaxOutsideIterations) {
+      ev = evaluate_msms_local(ctx.a, ctx.b, c);
+      return PhaseOutcome::escaped;
+    }
   }
 }
 
@@ -170,8 +218,14 @@ PhaseOutcome newton_on_residual(const Context& ctx, Vec4& c, int& iterations, in
     const Mat4 hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
     const Vec4 step_scaled = -hs.fullPivLu().solve(d.cwiseProduct(ev.residual));
     if (!step_scaled.allFinite()) return PhaseOutcome::failed;
-    c = wrapped(c + bounded_step(d.cwiseProduct(step_scaled)));
+    const Vec4 next = wrapped(c + bounded_step(d.cwiseProduct(step_scaled)));
+    const bool leaving = leaving_element(ctx.options, c, next);
+    c = next;
     ++iterations;
+    if (leaving) {
+      ev = evaluate_msms_local(ctx.a, ctx.b, c);
+      return PhaseOutcome::escaped;
+    }
   }
 }
 
@@ -235,34 +289,50 @@ void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
   }
   const Vec4 d = column_scaling(ev);
   const Mat4 hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
-  const Vec4 lambda = Eigen::SelfAdjointEigenSolver<Mat4>(hs, Eigen::EigenvaluesOnly).eigenvalues();
-  out.min_hessian_eigenvalue = lambda[0];
   const double reference = std::max(g_norm / ctx.section_size, 1e-300);
-  out.near_parallel_measure = lambda.cwiseAbs().minCoeff() / reference;
+  // Conditioning without an eigen-solve: ‖(D H D)⁻¹‖_2 = 1/min|λ| ≤ ‖(D H D)⁻¹‖_F ≤
+  // 2/min|λ| (4×4), so 1/‖(D H D)⁻¹‖_F ∈ [min|λ|/2, min|λ|]. Only when this lower
+  // bound does not clear the near-parallel threshold (or H is singular) are the
+  // eigenvalues computed, so the classification is the exact one.
+  const double min_abs_lower_bound = 1.0 / hs.inverse().norm();
+  if (std::isfinite(min_abs_lower_bound) &&
+      min_abs_lower_bound > ctx.options.near_parallel_tolerance * reference) {
+    out.near_parallel_measure = min_abs_lower_bound / reference;
+  } else {
+    const Vec4 lambda = Eigen::SelfAdjointEigenSolver<Mat4>(hs, Eigen::EigenvaluesOnly).eigenvalues();
+    out.near_parallel_measure = lambda.cwiseAbs().minCoeff() / reference;
+  }
+  // Inertia (Sylvester): negative pivots of P (D H D) Pᵀ = L Dₗ Lᵀ.
+  const Eigen::LDLT<Mat4> ldlt(hs);
+  out.negative_hessian_eigenvalues = static_cast<int>((ldlt.vectorD().array() < 0.0).count());
 
   const bool all_finite = finite(ev) && out.normal_a.allFinite() && out.normal_b.allFinite() &&
-                          lambda.allFinite();
+                          std::isfinite(out.near_parallel_measure);
   const bool tiny_gap = intersecting(ctx, ev);
   const bool anti_parallel = out.normal_a.dot(out.normal_b) <= -1.0 + kAntiParallel;
   const bool converged = outcome == PhaseOutcome::converged || outcome == PhaseOutcome::intersection;
   const double zeta_limit = 1.0 + ctx.options.zeta_tolerance;
+  const bool inside = std::abs(out.c[0]) <= zeta_limit && std::abs(out.c[2]) <= zeta_limit;
+  const bool opposed = out.normal_a.dot(out.normal_b) < 0.0;
+  out.residual_converged = all_finite && converged && residual_converged(ctx, ev);
   if (!all_finite) {
     out.status = LocalStatus::not_converged;
+  } else if (outcome == PhaseOutcome::escaped || !inside) {
+    out.status = LocalStatus::outside_element;
   } else if (converged && tiny_gap && !anti_parallel) {
     out.status = LocalStatus::intersection_root;
   } else if (!tiny_gap && out.near_parallel_measure <= ctx.options.near_parallel_tolerance) {
     out.status = LocalStatus::near_parallel;
-  } else if (outcome == PhaseOutcome::escaped) {
-    out.status = LocalStatus::outside_element;
   } else if (!converged) {
     out.status = LocalStatus::not_converged;
-  } else if (std::abs(out.c[0]) > zeta_limit || std::abs(out.c[2]) > zeta_limit) {
-    out.status = LocalStatus::outside_element;
-  } else if (out.normal_a.dot(out.normal_b) >= 0.0) {
+  } else if (!opposed) {
     out.status = LocalStatus::normals_not_opposed;
   } else {
     out.status = LocalStatus::converged;
   }
+  out.in_contact = out.gap < 0.0 && inside && opposed &&
+                   (out.status == LocalStatus::converged ||
+                    (out.status == LocalStatus::near_parallel && out.residual_converged));
 }
 
 // Step 2b from a list of starts, each polished by Newton on r. Returns true and
@@ -277,12 +347,41 @@ bool saddle_search_from_scratch(const Context& ctx, const Vec4* starts, int star
     if (polish != PhaseOutcome::converged && polish != PhaseOutcome::intersection) continue;
     classify(ctx, polished, ev, polish, out);
     if (out.status == LocalStatus::intersection_root) continue;
+    if (out.gap < 0.0 && !is_penetrating_contact(ctx, polished, ev)) continue;
     return true;
   }
   return false;
 }
 
 }  // namespace
+
+double msms_section_size(const BeamSurface& a, const BeamSurface& b) {
+  return std::max({a.section().a(), a.section().b(), b.section().a(), b.section().b()});
+}
+
+Eigen::Vector4d msms_column_scaling(const MsmsLocalEvaluation& ev) {
+  Vec4 d;
+  for (int i = 0; i < 4; ++i) d[i] = 1.0 / std::max(ev.jacobian.col(i).norm(), 1e-300);
+  return d;
+}
+
+Eigen::Matrix4d msms_hessian_pseudo_inverse(const MsmsLocalEvaluation& ev, double drop_threshold,
+                                            int* dropped) {
+  const Vec4 d = msms_column_scaling(ev);
+  const Mat4 hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Mat4> eig(hs);
+  Vec4 inverse_lambda;
+  int count = 0;
+  for (int i = 0; i < 4; ++i) {
+    const double lambda = eig.eigenvalues()[i];
+    const bool keep = std::abs(lambda) > drop_threshold;
+    inverse_lambda[i] = keep ? 1.0 / lambda : 0.0;
+    if (!keep) ++count;
+  }
+  if (dropped != nullptr) *dropped = count;
+  const Mat4& v = eig.eigenvectors();
+  return d.asDiagonal() * (v * inverse_lambda.asDiagonal() * v.transpose()) * d.asDiagonal();
+}
 
 MsmsLocalEvaluation evaluate_msms_local(const BeamSurface& a, const BeamSurface& b,
                                         const Eigen::Vector4d& c) {
@@ -415,12 +514,20 @@ MsmsLocalSolution solve_msms_local_problem(const BeamSurface& a, const BeamSurfa
   MsmsLocalEvaluation local_ev;
   MsmsLocalEvaluation& ev = final_evaluation != nullptr ? *final_evaluation : local_ev;
   int iterations = 0;
-  const Vec4 first = wrapped(start);
+  const bool stale_start = !was_penetrating && beyond(start, 1.0 + options.zeta_tolerance + kOutsideMargin);
+  const Vec4 first = wrapped(stale_start ? msms_initial_guess(a.nodes(), b.nodes()) : start);
   Vec4 c = first;
   const PhaseOutcome outcome = was_penetrating
                                    ? newton_on_residual(ctx, c, iterations, options.max_iterations, ev)
                                    : minimize_distance(ctx, c, iterations, ev);
-  if (outcome == PhaseOutcome::converged) {
+  if (outcome == PhaseOutcome::escaped) {
+    classify(ctx, c, ev, outcome, out);
+    out.iterations = iterations;
+    return out;
+  }
+  if (outcome == PhaseOutcome::converged &&
+      (!was_penetrating || -ev.g.dot(BeamSurface::outward_normal(ev.a)) >= 0.0 ||
+       is_penetrating_contact(ctx, c, ev))) {
     classify(ctx, c, ev, outcome, out);
     out.iterations = iterations;
     return out;

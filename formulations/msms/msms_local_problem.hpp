@@ -18,14 +18,18 @@
 //  1. was_penetrating == false → safeguarded minimization of f from `start`:
 //     Newton steps on D H D, shifted by (−λ_min + 1e-3·λ_max) when the Cholesky
 //     factorization fails (indefinite H), each step scaled so |Δζ| ≤ 0.5 and
-//     |Δθ| ≤ 0.5 rad, then an Armijo backtracking line search on f. It reaches a
+//     |Δθ| ≤ 0.5 rad, then an Armijo backtracking line search on f (if it fails
+//     with H positive definite, the full step is taken when it reduces the scaled
+//     residual: next to the minimum the decrease of f is below round-off). It reaches a
 //     minimum (the separated contact; the distant saddle of flat faces is avoided
 //     because every accepted step decreases f). A converged point whose H is not
 //     positive definite is accepted when s < 0 and n_A·n_B < 0 (the penetrating
 //     saddle, e.g. when the start is already on it); otherwise the iteration leaves it along the
 //     eigenvector of the most negative eigenvalue. If |g| drops below
 //     intersection_tolerance·ℓ the surfaces intersect (f → 0 on an intersection
-//     curve): go to 2b.
+//     curve): go to 2b. So does an iterate (after the first) that is already a
+//     penetration (s < 0, n_A·n_B < 0, Γ_B inside A's section): the minimization would
+//     only slide into the intersection curve, slowly for nearly tangent surfaces.
 //  2. A penetrating pair: the wanted root is a saddle of f.
 //     a. was_penetrating == true → Newton on r (unshifted H, same step bound, no
 //        line search) from `start` (continuation from the last converged point).
@@ -37,11 +41,19 @@
 //        points of an intersection curve (g = 0, normals not parallel) are NOT
 //        roots, so it cannot slide into them. Tried from `start`, then from
 //        msms_initial_guess; the root found is polished by Newton on r.
+//     A root with s < 0 is taken as a penetration only if n_A·n_B < 0 and Γ_B lies
+//     inside A's section at ζ_A (this rejects the far-side critical points, e.g.
+//     A's back against B's back, which also have s < 0 and anti-parallel normals);
+//     otherwise the search goes on (step 1 leaves it, step 2 tries the next start).
 //  3. Classification of the final point (first match wins):
-//        not_converged       iteration cap, non-finite values, or no root found
+//        not_converged       non-finite values
+//        outside_element     |ζ_A| or |ζ_B| > 1 + zeta_tolerance, or the iterate left
+//                            the element (see "Leaving the element" below)
 //        intersection_root   |g| ≤ intersection_tolerance·ℓ and the normals are not
 //                            anti-parallel (n_A·n_B > −1 + 1e-6)
-//        near_parallel       min |eig(D H D)| ≤ near_parallel_tolerance · |g|/ℓ
+//        near_parallel       min |eig(D H D)| ≤ near_parallel_tolerance · |g|/ℓ (tested
+//                            first with the bound 1/‖(D H D)⁻¹‖_F ≥ min|λ|/2, the 4×4
+//                            eigen-solve only when that bound does not clear it)
 //                            (also reported instead of not_converged when the last
 //                            iterate satisfies it). Rationale: at every critical
 //                            point the columns of G are ⟂ g, so GᵀG has rank ≤ 2 and
@@ -51,9 +63,27 @@
 //                            the largest eigenvalue (O(1)) would flag every small
 //                            gap. Exactly flat-to-flat contacts (n > 2 at θ = kπ/2
 //                            on both) are also singular and are reported here.
-//        outside_element     |ζ_A| or |ζ_B| > 1 + zeta_tolerance
+//        not_converged       iteration cap or no root found
 //        normals_not_opposed n_A·n_B ≥ 0
-//        converged           otherwise (contact active when additionally s < 0)
+//        converged           otherwise
+//     `in_contact` (the pair acts): s < 0, the residual converged (r = 0 at c), both
+//     ζ inside the elements and n_A·n_B < 0, with status converged OR near_parallel.
+//     A near-parallel contact (flat face on flat face, parallel axes) has a well
+//     defined gap and force although its point is not unique; the pair kernel
+//     handles its singular H with a pseudo-inverse (msms_pair_kernel.hpp).
+//
+// Leaving the element (outside_element early exit). When an iterate of the
+// minimization (step 1) or of the continuation (step 2a) has |ζ| > 1 + zeta_tolerance
+// + 0.25 and the last step increased that |ζ|, the closest point is
+// running away into the extension of the element: the search stops there and
+// reports outside_element (a neighbouring pair owns the point). The minimization
+// also stops after 8 consecutive iterates with |ζ| > 1 + zeta_tolerance + 0.001 (a slow slide
+// towards the intersection of the extended surfaces beyond the element end); the
+// pair's history keeps the last iterate, so a point that is really coming back
+// continues from there at the next evaluation. A start from a
+// non-penetrating history with |ζ| > 1 + zeta_tolerance + 0.25 is not trusted either: the
+// extended surfaces have far-away local minima (twisted elements) that would trap a
+// pair whose contact comes back into the element; msms_initial_guess is used.
 //
 // Penetrating pair from scratch (no history): start = msms_initial_guess (closest
 // points of the two chords, θ of the support points facing each other),
@@ -87,8 +117,12 @@ struct MsmsLocalSolution {
   Vec3 normal = Vec3::Zero();  ///< unit, g = s·normal: from B towards A (force direction on A)
   Vec3 point_a = Vec3::Zero(), point_b = Vec3::Zero();  ///< Γ_A(c_A), Γ_B(c_B) [m]
   Vec3 normal_a = Vec3::Zero(), normal_b = Vec3::Zero();  ///< outward unit normals at the points
-  double min_hessian_eigenvalue = 0.0;  ///< smallest (signed) eigenvalue of D H D (dimensionless)
-  double near_parallel_measure = 0.0;   ///< min |eig(D H D)| / (|g|/ℓ)
+  int negative_hessian_eigenvalues = 0;  ///< inertia of D H D: 0 at a separated minimum, ≥ 1 at a saddle
+  /// min |eig(D H D)| / (|g|/ℓ): exact when ≤ 2·near_parallel_tolerance, otherwise the
+  /// lower bound 1/‖(D H D)⁻¹‖_F / (|g|/ℓ), within a factor 2 of it (no eigen-solve)
+  double near_parallel_measure = 0.0;
+  bool residual_converged = false;      ///< r(c) = 0 to the tolerance at the returned c
+  bool in_contact = false;              ///< the pair acts (header comment, step 3)
 };
 
 /// Values and derivatives of the local problem at one c.
@@ -99,6 +133,19 @@ struct MsmsLocalEvaluation {
   Eigen::Vector4d residual;                ///< r = Gᵀ g [m²]
   Eigen::Matrix4d hessian;                 ///< H [m²]
 };
+
+/// Section size ℓ of a pair: the largest semi-axis of the two sections [m].
+double msms_section_size(const BeamSurface& a, const BeamSurface& b);
+
+/// Column scaling D = diag(1/|∂g/∂c_i|) of an evaluation [1/m].
+Eigen::Vector4d msms_column_scaling(const MsmsLocalEvaluation& evaluation);
+
+/// Pseudo-inverse of H through the scaled Hessian: D (D H D)⁺ D, where (D H D)⁺ keeps
+/// only the eigen-directions with |λ| > drop_threshold (dimensionless). Equal to H⁻¹
+/// when every |λ| exceeds the threshold. `dropped` (optional) receives the number of
+/// directions dropped.
+Eigen::Matrix4d msms_hessian_pseudo_inverse(const MsmsLocalEvaluation& evaluation,
+                                            double drop_threshold, int* dropped = nullptr);
 
 /// Evaluate g, G, r, H at c.
 MsmsLocalEvaluation evaluate_msms_local(const BeamSurface& a, const BeamSurface& b,

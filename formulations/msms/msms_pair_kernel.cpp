@@ -10,7 +10,7 @@ void msms_pair_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b
   const BeamSurface surface_b(b);
   MsmsLocalEvaluation ev;
   out.local = solve_msms_local_problem(surface_a, surface_b, start, was_penetrating, options, &ev);
-  out.active = out.local.status == LocalStatus::converged && out.local.gap < 0.0;
+  out.active = out.local.in_contact;
   out.energy = 0.0;
   out.force_on_a.setZero();
   out.moment_on_a_about_axis_point.setZero();
@@ -41,25 +41,44 @@ void msms_pair_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b
   f_cd.block<2, 12>(2, 12) += surface_b.contracted_mixed_hessian(ev.b, -g);
 
   // 4. Sensitivity ∂c*/∂d = −H⁻¹ F_cd, with H⁻¹ = D (D H D)⁻¹ D and
-  //    D = diag(1/|∂g/∂c_i|) (the scaled 4×4 is well conditioned unless the pair is
-  //    near_parallel, which is never active).
-  Eigen::Vector4d d;
-  for (int i = 0; i < 4; ++i) d[i] = 1.0 / ev.jacobian.col(i).norm();
-  const Eigen::Matrix4d hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
-  const Eigen::Matrix4d h_inverse = d.asDiagonal() * hs.inverse() * d.asDiagonal();
+  //    D = diag(1/|∂g/∂c_i|). A near_parallel pair (singular D H D) uses the
+  //    pseudo-inverse instead: eigen-directions with |λ| ≤ near_parallel_tolerance·|g|/ℓ
+  //    (the classification threshold) are dropped.
+  Eigen::Matrix4d h_inverse;
+  if (out.local.status == LocalStatus::near_parallel) {
+    const double reference = std::max(g.norm() / msms_section_size(surface_a, surface_b), 1e-300);
+    h_inverse = msms_hessian_pseudo_inverse(ev, options.near_parallel_tolerance * reference);
+  } else {
+    const Eigen::Vector4d d = msms_column_scaling(ev);
+    const Eigen::Matrix4d hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
+    // Pivoted LU, not the closed-form (cofactor) 4×4 inverse: near a contact with a
+    // small gap D H D has eigenvalues O(|g|/ℓ) next to O(1) (condition ~ℓ/|g|), and
+    // the unpivoted cofactor formula loses enough digits that the large, cancelling
+    // terms of F_dc H⁻¹ F_cd leave a tangent error of ~1e-3 relative (global Newton
+    // converging linearly instead of quadratically).
+    h_inverse = d.asDiagonal() * hs.fullPivLu().inverse() * d.asDiagonal();
+  }
 
-  // 5. K/ε = (∂g/∂d)ᵀ(∂g/∂d) − F_dc H⁻¹ F_cd + the two contracted DOF Hessians,
-  //    the first two as one product [∂g/∂d; F_cd]ᵀ [∂g/∂d; −H⁻¹ F_cd] (7 inner terms).
+  // 5. K = ε [(∂g/∂d)ᵀ(∂g/∂d) − F_dc H⁻¹ F_cd] + the two contracted DOF Hessians of
+  //    ε g (linear in the contracted vector, so ε is folded in), the first two as one
+  //    product [∂g/∂d; F_cd]ᵀ [ε ∂g/∂d; −ε H⁻¹ F_cd] (7 inner terms). K is symmetric:
+  //    only its lower triangle is computed, then mirrored.
   Eigen::Matrix<double, 7, kMsmsPairDofs> left;
   Eigen::Matrix<double, 7, kMsmsPairDofs> right;
   left.topRows<3>() = dg_dd;
   left.bottomRows<4>() = f_cd;
-  right.topRows<3>() = dg_dd;
-  right.bottomRows<4>().noalias() = -h_inverse.lazyProduct(f_cd);
-  out.tangent.noalias() = left.transpose().lazyProduct(right);
-  out.tangent.topLeftCorner<12, 12>() += surface_a.contracted_dof_hessian(ev.a, g);
-  out.tangent.bottomRightCorner<12, 12>() += surface_b.contracted_dof_hessian(ev.b, -g);
-  out.tangent *= penalty;
+  right.topRows<3>() = penalty * dg_dd;
+  right.bottomRows<4>().noalias() = (-penalty * h_inverse).lazyProduct(f_cd);
+  out.tangent.triangularView<Eigen::Lower>() = left.transpose().lazyProduct(right);
+  const Vec3 force_vector = penalty * g;
+  for (int node = 0; node < 2; ++node) {
+    // Only the α_i α_i blocks of the contracted DOF Hessians are non-zero (symmetric).
+    out.tangent.block<3, 3>(6 * node + 3, 6 * node + 3) +=
+        surface_a.contracted_rotation_hessian(ev.a, force_vector, node);
+    out.tangent.block<3, 3>(12 + 6 * node + 3, 12 + 6 * node + 3) +=
+        surface_b.contracted_rotation_hessian(ev.b, -force_vector, node);
+  }
+  out.tangent.triangularView<Eigen::StrictlyUpper>() = out.tangent.transpose();
 }
 
 }  // namespace bc

@@ -4,13 +4,21 @@
 // Pair DOFs d = [u_A1, α_A1, u_A2, α_A2, u_B1, α_B1, u_B2, α_B2] (24).
 // With the local solution c* (msms_local_problem.hpp), g = Γ_A − Γ_B and
 // ∂g/∂d = [∂Γ_A/∂d_A, −∂Γ_B/∂d_B] (3×24):
-//   active  ⇔ local status converged and signed gap s < 0
+//   active  ⇔ MsmsLocalSolution::in_contact: s < 0, residual converged, inside both
+//             elements, normals opposed, status converged or near_parallel
 //   W       = ½ ε g·g                                   [J]
 //   residual = ∂W/∂d = ε (∂g/∂d)ᵀ g                       (24; envelope theorem, r(c*) = 0)
 //   tangent  = ε (F_dd − F_dc H⁻¹ F_cd)                   (24×24, symmetric)
 //     F_dd = (∂g/∂d)ᵀ(∂g/∂d) + ∂²(g·Γ_A)/∂d_A² ⊕ ∂²(−g·Γ_B)/∂d_B²  (w held fixed)
 //     F_cd = Gᵀ (∂g/∂d) + [∂²(g·Γ_A)/∂c_A∂d_A ; ∂²(−g·Γ_B)/∂c_B∂d_B]   (4×24)
 //   −H⁻¹ F_cd is the sensitivity ∂c*/∂d of the contact point (kept).
+// Degenerate H (status near_parallel: flat face on flat face, near-parallel axes).
+// The gap is well defined but the point is not unique, so H⁻¹ is replaced by the
+// pseudo-inverse D (D H D)⁺ D of the scaled Hessian, dropping the eigen-directions
+// with |λ| ≤ near_parallel_tolerance·|g|/ℓ (msms_hessian_pseudo_inverse). The
+// residual is still exact (envelope theorem, it does not involve H); the tangent is
+// exact in the kept directions, stays symmetric, and omits the (unbounded) rolling
+// sensitivity of the dropped ones. Regular pairs use the plain inverse.
 // Sign convention as in beams/system_assembly.hpp: the residual is an internal
 // force vector (∂W/∂d), so the contact force acting on A is
 //   force_on_a = −(residual_{u_A1} + residual_{u_A2}) = −ε g,

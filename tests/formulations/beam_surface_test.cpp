@@ -173,8 +173,15 @@ TEST_F(BeamSurfaceTest, ContractedDofHessianMatchesFiniteDifferences) {
       const double zeta = zeta_dist(rng);
       const double theta = theta_dist(rng);
       const Vec3 w = random_vector(rng, 1.0);
-      const Matrix12 analytic = surface.contracted_dof_hessian(surface.evaluate(zeta, theta), w);
+      const SurfacePoint point = surface.evaluate(zeta, theta);
+      const Matrix12 analytic = surface.contracted_dof_hessian(point, w);
       EXPECT_LT((analytic - analytic.transpose()).norm(), 1e-14);
+      // The α_i α_i blocks are the only non-zero ones and equal contracted_rotation_hessian.
+      Matrix12 blocks = Matrix12::Zero();
+      for (int node = 0; node < 2; ++node) {
+        blocks.block<3, 3>(6 * node + 3, 6 * node + 3) = surface.contracted_rotation_hessian(point, w, node);
+      }
+      EXPECT_EQ((analytic - blocks).cwiseAbs().maxCoeff(), 0.0);
       Matrix12 fd;
       for (int k = 0; k < 12; ++k) {
         const BeamSurface plus(perturbed(nodes, k, h));

@@ -150,14 +150,17 @@ TEST(MsmsLocalProblemTest, CrossingCircularBeamsHaveExactGapFromScratch) {
     EXPECT_NEAR(s.c[2], zeta_b, 1e-10);
     EXPECT_NEAR((s.normal - Vec3(0.0, 0.0, -1.0)).norm(), 0.0, 1e-10);
     EXPECT_NEAR((s.point_a - s.point_b - s.gap * s.normal).norm(), 0.0, 1e-14);
-    // min_hessian_eigenvalue is the smallest eigenvalue of D H D, D = diag(1/|∂g/∂c_i|).
+    // Inertia and conditioning of D H D, D = diag(1/|∂g/∂c_i|), against an eigen-solve:
+    // the measure is a lower bound of min|λ|/(|g|/ℓ) within a factor 2.
     const MsmsLocalEvaluation ev = evaluate_msms_local(BeamSurface(pair.a), BeamSurface(pair.b), s.c);
     const Eigen::Vector4d d = ev.jacobian.colwise().norm().cwiseInverse().transpose();
     const Eigen::Matrix4d hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(hs);
-    EXPECT_NEAR(s.min_hessian_eigenvalue, eig.eigenvalues()[0], 1e-12);
-    EXPECT_NEAR(s.near_parallel_measure,
-                eig.eigenvalues().cwiseAbs().minCoeff() / (std::abs(s.gap) / radius), 1e-9);
+    EXPECT_EQ(s.negative_hessian_eigenvalues, (eig.eigenvalues().array() < 0.0).count());
+    EXPECT_EQ(s.negative_hessian_eigenvalues > 0, height < 2.0 * radius) << "trial " << trial;
+    const double exact_measure = eig.eigenvalues().cwiseAbs().minCoeff() / (std::abs(s.gap) / radius);
+    EXPECT_LE(s.near_parallel_measure, exact_measure * (1 + 1e-9));
+    EXPECT_GE(s.near_parallel_measure, 0.5 * exact_measure * (1 - 1e-9));
   }
 }
 
@@ -171,7 +174,7 @@ TEST(MsmsLocalProblemTest, PaperCaseOneEllipticGapSeparatedAndPenetrating) {
   EXPECT_NEAR(s1.gap, 0.1, 1e-13);
   EXPECT_NEAR((s1.point_a - Vec3(0, 0, 0.1)).norm(), 0.0, 1e-12);
   EXPECT_NEAR((s1.point_b - Vec3(0, 0, 0.2)).norm(), 0.0, 1e-12);
-  EXPECT_GT(s1.min_hessian_eigenvalue, 0.0);  // a separated minimum
+  EXPECT_EQ(s1.negative_hessian_eigenvalues, 0);  // a separated minimum
 
   // Pressed by 0.11: penetration 0.01, from scratch and by continuation.
   const CrossingPair pressed = crossing_pair(ellipse, ellipse, 0.19, 0.5 * kPi, 0.0, 0.0);
@@ -183,7 +186,7 @@ TEST(MsmsLocalProblemTest, PaperCaseOneEllipticGapSeparatedAndPenetrating) {
   const MsmsLocalSolution s3 = solve_msms_local_problem(pressed.a, pressed.b, s1.c, true);
   ASSERT_EQ(s3.status, LocalStatus::converged);
   EXPECT_NEAR(s3.gap, -0.01, 1e-13);
-  EXPECT_LT(s3.min_hessian_eigenvalue, 0.0);  // the penetrating root is a saddle of f
+  EXPECT_GE(s3.negative_hessian_eigenvalues, 1);  // the penetrating root is a saddle of f
 }
 
 TEST(MsmsLocalProblemTest, StartsOnTheFarSidesReachTheSeparatedMinimum) {
@@ -299,6 +302,45 @@ TEST(MsmsLocalProblemTest, UntwistedFlatFacesAreSingular) {
       solve_msms_local_problem(pair.a, pair.b, msms_initial_guess(pair.a, pair.b), false);
   EXPECT_EQ(s.status, LocalStatus::near_parallel);
   EXPECT_NEAR(s.gap, 0.21 - 0.1 - 0.08, 1e-12);
+  EXPECT_TRUE(s.residual_converged);
+  EXPECT_FALSE(s.in_contact);  // separated
+  // Pressed together by 0.005 the same flat-on-flat pair is a contact that acts.
+  const CrossingPair pressed = crossing_pair(sa, sb, 0.175, 1.2, 0.0, 0.0);
+  const MsmsLocalSolution p =
+      solve_msms_local_problem(pressed.a, pressed.b, msms_initial_guess(pressed.a, pressed.b), false);
+  EXPECT_EQ(p.status, LocalStatus::near_parallel);
+  EXPECT_NEAR(p.gap, -0.005, 1e-12);
+  EXPECT_TRUE(p.in_contact);
+}
+
+TEST(MsmsLocalProblemTest, HessianPseudoInverse) {
+  // Regular H: the pseudo-inverse is H⁻¹. Flat on flat: two directions dropped and
+  // the Moore-Penrose identities H P H = H, P H P = P hold (P symmetric).
+  const SuperellipseSection ellipse(0.2, 0.1, 2.0);
+  const CrossingPair regular = crossing_pair(ellipse, ellipse, 0.19, 1.1, 0.2, -0.1, 0.3, -0.2);
+  const MsmsLocalSolution sr =
+      solve_msms_local_problem(regular.a, regular.b, msms_initial_guess(regular.a, regular.b), false);
+  ASSERT_EQ(sr.status, LocalStatus::converged);
+  const MsmsLocalEvaluation er = evaluate_msms_local(BeamSurface(regular.a), BeamSurface(regular.b), sr.c);
+  int dropped = -1;
+  const Eigen::Matrix4d pr = msms_hessian_pseudo_inverse(er, 1e-6 * std::abs(sr.gap) / 0.2, &dropped);
+  EXPECT_EQ(dropped, 0);
+  EXPECT_LT((er.hessian * pr - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-9);
+
+  const SuperellipseSection square(0.1, 0.1, 3.0);
+  const CrossingPair flat = crossing_pair(square, square, 0.196, 0.5 * kPi, 0.0, 0.0);
+  const MsmsLocalSolution sf =
+      solve_msms_local_problem(flat.a, flat.b, msms_initial_guess(flat.a, flat.b), false);
+  ASSERT_EQ(sf.status, LocalStatus::near_parallel);
+  const MsmsLocalEvaluation ef = evaluate_msms_local(BeamSurface(flat.a), BeamSurface(flat.b), sf.c);
+  const Eigen::Matrix4d pf = msms_hessian_pseudo_inverse(ef, 1e-6 * std::abs(sf.gap) / 0.1, &dropped);
+  EXPECT_EQ(dropped, 2);
+  EXPECT_TRUE(pf.allFinite());
+  const double h_scale = ef.hessian.cwiseAbs().maxCoeff();
+  const double p_scale = pf.cwiseAbs().maxCoeff();
+  EXPECT_LT((pf - pf.transpose()).cwiseAbs().maxCoeff(), 1e-12 * p_scale);
+  EXPECT_LT((ef.hessian * pf * ef.hessian - ef.hessian).cwiseAbs().maxCoeff(), 1e-9 * h_scale);
+  EXPECT_LT((pf * ef.hessian * pf - pf).cwiseAbs().maxCoeff(), 1e-9 * p_scale);
 }
 
 TEST(MsmsLocalProblemTest, ParallelBeamsAreNearParallel) {
@@ -309,6 +351,31 @@ TEST(MsmsLocalProblemTest, ParallelBeamsAreNearParallel) {
         solve_msms_local_problem(pair.a, pair.b, msms_initial_guess(pair.a, pair.b), false);
     EXPECT_EQ(s.status, LocalStatus::near_parallel) << "angle " << angle;
   }
+  // Sweep of small crossing angles through the threshold: the classification (with
+  // the cheap conditioning bound first) is the one of the exact eigenvalues.
+  int near_parallel_count = 0;
+  for (int k = 0; k <= 24; ++k) {
+    const double angle = 1e-6 * std::pow(10.0, 0.25 * k);  // 1e-6 … 1
+    const CrossingPair pair = crossing_pair(circle, circle, 0.3, angle, 0.1, 0.0);
+    const MsmsLocalSolution s =
+        solve_msms_local_problem(pair.a, pair.b, msms_initial_guess(pair.a, pair.b), false);
+    const MsmsLocalEvaluation ev = evaluate_msms_local(BeamSurface(pair.a), BeamSurface(pair.b), s.c);
+    const Eigen::Vector4d d = ev.jacobian.colwise().norm().cwiseInverse().transpose();
+    const Eigen::Matrix4d hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
+    const double exact_measure =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(hs).eigenvalues().cwiseAbs().minCoeff() /
+        (ev.g.norm() / 0.1);
+    const bool expected = exact_measure <= MsmsLocalOptions{}.near_parallel_tolerance;
+    EXPECT_EQ(s.status == LocalStatus::near_parallel, expected) << "angle " << angle;
+    if (expected) {
+      EXPECT_NEAR(s.near_parallel_measure, exact_measure, 1e-9 * exact_measure + 1e-15);
+      ++near_parallel_count;
+    } else {
+      EXPECT_EQ(s.status, LocalStatus::converged) << "angle " << angle;
+    }
+  }
+  EXPECT_GT(near_parallel_count, 2);
+  EXPECT_LT(near_parallel_count, 22);
   // A clear crossing angle of the same pair is a proper contact.
   const CrossingPair crossing = crossing_pair(circle, circle, 0.3, 0.3, 0.1, 0.0);
   const MsmsLocalSolution s =
@@ -331,6 +398,32 @@ TEST(MsmsLocalProblemTest, ContactBeyondTheElementEndIsOutside) {
       solve_msms_local_problem(inside.a, inside.b, msms_initial_guess(inside.a, inside.b), false);
   EXPECT_EQ(s2.status, LocalStatus::converged);
   EXPECT_NEAR(s2.c[0], 0.999, 1e-10);
+}
+
+TEST(MsmsLocalProblemTest, PointRunningFarOutOfTheElementStopsEarly) {
+  // Axes crossing at ζ_A = 3 (far beyond node 2 of A): the minimization leaves the
+  // element and stops at the first iterate beyond 1.25 that moves outwards, instead
+  // of following the point to ζ_A = 3 (about 8 iterations).
+  const SuperellipseSection circle(0.1, 0.1, 2.0);
+  const CrossingPair far = crossing_pair(circle, circle, 0.25, 1.0, 3.0, 0.0);
+  const MsmsLocalSolution s =
+      solve_msms_local_problem(far.a, far.b, msms_initial_guess(far.a, far.b), false);
+  EXPECT_EQ(s.status, LocalStatus::outside_element);
+  EXPECT_GT(s.c[0], 1.25);
+  EXPECT_LE(s.iterations, 2);
+  EXPECT_FALSE(s.in_contact);
+  // A pair whose history lies far outside (ζ = 4.5, a stale minimum of the extended
+  // surfaces) but whose contact is inside: the start is replaced by the chord guess.
+  const CrossingPair inside = crossing_pair(circle, circle, 0.19, 1.0, 0.3, -0.2, 0.5, -0.7);
+  const Eigen::Vector4d stale(4.5, 1.0, 4.5, 4.0);
+  const MsmsLocalSolution t = solve_msms_local_problem(inside.a, inside.b, stale, false);
+  ASSERT_EQ(t.status, LocalStatus::converged);
+  EXPECT_NEAR(t.gap, -0.01, 1e-12);
+  EXPECT_NEAR(t.c[0], 0.3, 1e-10);
+  EXPECT_TRUE(t.in_contact);
+  const MsmsLocalSolution from_guess =
+      solve_msms_local_problem(inside.a, inside.b, msms_initial_guess(inside.a, inside.b), false);
+  EXPECT_EQ(t.iterations, from_guess.iterations);  // walking back from 4.5 would take ≥ 8 steps of 0.5
 }
 
 TEST(MsmsLocalProblemTest, StartOnAnIntersectionCurveIsNotAContact) {

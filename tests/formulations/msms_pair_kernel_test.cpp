@@ -244,6 +244,110 @@ TEST_F(MsmsPairKernelTest, PaperCaseOneForceAndZeroAxisMomentForCircles) {
   EXPECT_GT(std::abs(rt.moment_on_a_about_axis_point.x()), 1e-3 * rt.force_on_a.norm());
 }
 
+// Perturb the pair along a 24-vector of DOF increments.
+Pair perturbed_along(const Pair& pair, const MsmsPairVector& direction, double h) {
+  Pair p = pair;
+  for (int k = 0; k < kMsmsPairDofs; ++k) {
+    ElementSurfaceNodes& e = k < 12 ? p.a : p.b;
+    const int node = (k % 12) / 6;
+    const int local = k % 6;
+    if (local < 3) {
+      e.position[node][local] += h * direction[k];
+    } else {
+      e.alpha[node][local - 3] += h * direction[k];
+    }
+  }
+  return p;
+}
+
+// Rigid translation of element A along `t` (both end nodes).
+MsmsPairVector translation_of_a(const Vec3& t) {
+  MsmsPairVector v = MsmsPairVector::Zero();
+  v.segment<3>(0) = t;
+  v.segment<3>(6) = t;
+  return v;
+}
+
+// Flat face on flat face (n = 3, a = b = 0.1 as in the paper's case 4, untwisted,
+// crossing at right angle), pressed by `depth`: D H D is singular, the contact acts.
+Pair flat_on_flat_pair(const SuperellipseSection& section, double depth) {
+  return Pair{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, section),
+              straight_element(Vec3(0, -1, 2 * section.b() - depth), Vec3(0, 1, 2 * section.b() - depth),
+                               -Vec3::UnitX(), 0.0, section)};
+}
+
+TEST_F(MsmsPairKernelTest, FlatOnFlatContactActsWithExactGapAndForce) {
+  const SuperellipseSection square(0.1, 0.1, 3.0);
+  const double depth = 0.003;
+  const Pair pair = flat_on_flat_pair(square, depth);
+  const MsmsPairResult r = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
+  EXPECT_EQ(r.local.status, LocalStatus::near_parallel);
+  EXPECT_TRUE(r.local.residual_converged);
+  ASSERT_TRUE(r.active);
+  EXPECT_NEAR(r.local.gap, -depth, 1e-13);
+  EXPECT_NEAR((r.force_on_a - Vec3(0, 0, -kPenalty * depth)).norm(), 0.0, 1e-9 * kPenalty * depth);
+  EXPECT_NEAR(r.energy, 0.5 * kPenalty * depth * depth, 1e-12 * r.energy);
+  EXPECT_TRUE(r.tangent.allFinite());
+  EXPECT_LT(max_abs(r.tangent - r.tangent.transpose()), 1e-10 * max_abs(r.tangent));
+  // Normal stiffness: pressing A against B along z gives ε per unit displacement.
+  const MsmsPairVector vz = translation_of_a(Vec3::UnitZ());
+  EXPECT_NEAR(vz.dot(r.tangent * vz), kPenalty, 1e-9 * kPenalty);
+}
+
+TEST_F(MsmsPairKernelTest, DegenerateContactsHaveExactResidualAndSymmetricTangent) {
+  // Flat on flat (n = 3 and n = 2.5) and parallel circular beams pressed together
+  // (the point slides freely along the axes). The residual is exact (envelope
+  // theorem, against FD of W with c* re-solved); the tangent is symmetric and exact
+  // along the normal translation of A, which moves no contact point. Along the
+  // dropped directions (the point slides over the flat patch / along the axes) the
+  // re-solved point is not unique, so the FD of the residual depends on the solver's
+  // choice and the pseudo-inverse tangent is not compared with it.
+  const SuperellipseSection square(0.1, 0.1, 3.0);
+  const SuperellipseSection rounded(0.15, 0.1, 2.5);
+  const SuperellipseSection& circle = section(1);
+  const std::vector<Pair> pairs = {
+      flat_on_flat_pair(square, 0.002), flat_on_flat_pair(rounded, 0.004),
+      Pair{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, circle),
+           straight_element(Vec3(-0.8, 0, 0.19), Vec3(1.2, 0, 0.19), Vec3::UnitY(), 0.0, circle)}};
+  const double h = 1e-6;
+  std::mt19937 rng(35);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const Pair& pair = pairs[i];
+    const MsmsPairResult base = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
+    ASSERT_EQ(base.local.status, LocalStatus::near_parallel) << "pair " << i;
+    ASSERT_TRUE(base.active) << "pair " << i;
+    const double scale = max_abs(base.residual);
+    for (int trial = 0; trial < 4; ++trial) {
+      MsmsPairVector v = MsmsPairVector::NullaryExpr([&] {
+        return std::uniform_real_distribution<double>(-1.0, 1.0)(rng);
+      });
+      if (i == 2) {
+        // Parallel axes: any relative rotation sends the point to an element end, so
+        // only rigid translations of A and B keep the configuration degenerate.
+        for (int node = 1; node < 4; node += 2) v.segment<3>(6 * node) = v.segment<3>(6 * node - 6);
+        for (int node = 0; node < 4; ++node) v.segment<3>(6 * node + 3).setZero();
+      }
+      const MsmsPairResult plus = kernel(perturbed_along(pair, v, h), base.local.c, true);
+      const MsmsPairResult minus = kernel(perturbed_along(pair, v, -h), base.local.c, true);
+      ASSERT_TRUE(plus.active && minus.active)
+          << "pair " << i << " statuses " << static_cast<int>(plus.local.status) << " "
+          << static_cast<int>(minus.local.status) << " iterations " << plus.local.iterations << " "
+          << minus.local.iterations;
+      const double fd = (plus.energy - minus.energy) / (2 * h);
+      EXPECT_NEAR(base.residual.dot(v), fd, 1e-6 * scale * v.cwiseAbs().sum()) << "pair " << i;
+    }
+    EXPECT_LT(max_abs(base.tangent - base.tangent.transpose()), 1e-10 * max_abs(base.tangent));
+    {
+      const MsmsPairVector v = translation_of_a(Vec3::UnitZ());
+      const MsmsPairResult plus = kernel(perturbed_along(pair, v, h), base.local.c, true);
+      const MsmsPairResult minus = kernel(perturbed_along(pair, v, -h), base.local.c, true);
+      ASSERT_TRUE(plus.active && minus.active);
+      const MsmsPairVector fd = (plus.residual - minus.residual) / (2 * h);
+      EXPECT_LT(max_abs(base.tangent * v - fd), 1e-6 * max_abs(base.tangent)) << "pair " << i;
+    }
+  }
+}
+
 TEST_F(MsmsPairKernelTest, SeparatedPairIsInactiveButReported) {
   const SuperellipseSection& ellipse = section(0);
   const Pair pair{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, ellipse),
