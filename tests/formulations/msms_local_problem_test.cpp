@@ -3,6 +3,7 @@
 // (separated, penetrating, from scratch and by continuation), the flat-face case
 // against a brute-force search of both surfaces, and the special statuses.
 #include "formulations/msms/msms_local_problem.hpp"
+#include "tests/formulations/msms_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,25 +15,6 @@ namespace bc {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-// Straight undeformed element from p1 to p2; section e1 along `e1_hint` (made
-// perpendicular to the axis), then turned by `twist` about the axis.
-ElementSurfaceNodes straight_element(const Vec3& p1, const Vec3& p2, const Vec3& e1_hint,
-                                     double twist, const SuperellipseSection& section) {
-  const Vec3 e3 = (p2 - p1).normalized();
-  const Vec3 e1 = (e1_hint - e1_hint.dot(e3) * e3).normalized();
-  Mat3 frame;
-  frame.col(0) = e1;
-  frame.col(1) = e3.cross(e1);
-  frame.col(2) = e3;
-  frame = rotation_about_axis(e3, twist) * frame;
-  ElementSurfaceNodes nodes;
-  nodes.position = {p1, p2};
-  nodes.rotation_converged = {frame, frame};
-  nodes.alpha = {Vec3::Zero(), Vec3::Zero()};
-  nodes.section = &section;
-  return nodes;
-}
 
 // A along global x with the crossing point at ζ_A = zeta_a; B in a horizontal plane
 // at height `height`, at angle `angle` to A, crossing point at ζ_B = zeta_b. Both

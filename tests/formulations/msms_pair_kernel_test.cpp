@@ -3,6 +3,7 @@
 // tangent against finite differences of the residual, symmetry, A/B swap,
 // equilibrium of the nodal forces, the paper's case-1 force, inactive pairs.
 #include "formulations/msms/msms_pair_kernel.hpp"
+#include "tests/formulations/msms_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,23 +19,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kPenalty = 1e5;
-
-ElementSurfaceNodes straight_element(const Vec3& p1, const Vec3& p2, const Vec3& e1_hint,
-                                     double twist, const SuperellipseSection& section) {
-  const Vec3 e3 = (p2 - p1).normalized();
-  const Vec3 e1 = (e1_hint - e1_hint.dot(e3) * e3).normalized();
-  Mat3 frame;
-  frame.col(0) = e1;
-  frame.col(1) = e3.cross(e1);
-  frame.col(2) = e3;
-  frame = rotation_about_axis(e3, twist) * frame;
-  ElementSurfaceNodes nodes;
-  nodes.position = {p1, p2};
-  nodes.rotation_converged = {frame, frame};
-  nodes.alpha = {Vec3::Zero(), Vec3::Zero()};
-  nodes.section = &section;
-  return nodes;
-}
 
 Vec3 random_vector(std::mt19937& rng, double scale) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
