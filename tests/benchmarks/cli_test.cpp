@@ -22,22 +22,18 @@
 #include <string>
 #include <vector>
 
+#include "tests/test_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using bc::read_text;
 
 const std::string kBinary = std::string(BEAMCONTACT_BINARY_DIR) + "/bin/beamcontact";
 const fs::path kScenes = fs::path(BEAMCONTACT_SOURCE_DIR) / "benchmarks" / "scenes";
 
 constexpr int kExitNotConverged = 1;
 constexpr int kExitBadInput = 2;
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/test_support.hpp"
+
 namespace bc {
 namespace {
 
@@ -95,13 +97,6 @@ fs::path fresh_directory(const std::string& name) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("run_output_test_" + name);
   fs::remove_all(dir);
   return dir;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 std::vector<std::string> read_lines(const fs::path& path) {

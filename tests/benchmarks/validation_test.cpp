@@ -11,23 +11,14 @@
 #include "beams/static_solver.hpp"
 #include "benchmarks/harness/scene.hpp"
 
+#include "tests/test_support.hpp"
+
 namespace bc {
 namespace {
 
-std::string scene_path(const std::string& name) {
-  return std::string(BEAMCONTACT_SOURCE_DIR) + "/benchmarks/scenes/validation/" + name;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // The scene with its (single) beam meshed by `elements` elements.
 Scene with_elements(const std::string& file, int elements) {
-  const std::string text = std::regex_replace(read_text(scene_path(file)),
+  const std::string text = std::regex_replace(read_text(scene_path("validation/" + file)),
                                               std::regex("elements = [0-9]+"),
                                               "elements = " + std::to_string(elements));
   return parse_scene(text, file);
@@ -77,7 +68,7 @@ double relative_tip_error(const std::string& file, int elements) {
 }
 
 TEST(ValidationTest, TipLoadQuadraticMatchesTimoshenko) {
-  const Scene scene = read_scene(scene_path("cantilever_tip_load.toml"));
+  const Scene scene = read_scene(scene_path("validation/cantilever_tip_load.toml"));
   const Solved solved = solve(scene);
   ASSERT_TRUE(solved.result.converged) << solved.result.failure;
   const int tip = monitored_node(scene, "tip");
@@ -105,7 +96,7 @@ TEST(ValidationTest, TipLoadQuadraticMeshConvergence) {
 }
 
 double roll_up_gap(const std::string& file, int elements, bool linear) {
-  std::string text = std::regex_replace(read_text(scene_path(file)), std::regex("elements = [0-9]+"),
+  std::string text = std::regex_replace(read_text(scene_path("validation/" + file)), std::regex("elements = [0-9]+"),
                                         "elements = " + std::to_string(elements));
   if (linear) text = std::regex_replace(text, std::regex("\"quadratic\""), "\"linear\"");
   const Scene scene = parse_scene(text, file);
@@ -125,7 +116,7 @@ TEST(ValidationTest, RollUpReturnsTipToClamp) {
 }
 
 TEST(ValidationTest, RollUpTipRotationIsOneTurn) {
-  const Scene scene = read_scene(scene_path("roll_up_circle.toml"));
+  const Scene scene = read_scene(scene_path("validation/roll_up_circle.toml"));
   Solved solved = solve(scene);
   ASSERT_TRUE(solved.result.converged) << solved.result.failure;
   const Vec3 rotation = solved.state.rotation_total[monitored_node(scene, "tip")];
@@ -133,7 +124,7 @@ TEST(ValidationTest, RollUpTipRotationIsOneTurn) {
 }
 
 TEST(ValidationTest, BatheBolourchiTipPosition) {
-  const Scene scene = read_scene(scene_path("bathe_bolourchi.toml"));
+  const Scene scene = read_scene(scene_path("validation/bathe_bolourchi.toml"));
   Solved solved = solve(scene);
   ASSERT_TRUE(solved.result.converged) << solved.result.failure;
   const Vec3 tip = solved.state.position(monitored_node(scene, "tip"));

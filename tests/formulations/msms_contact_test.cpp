@@ -22,19 +22,10 @@
 #include "formulations/contact_factory.hpp"
 #include "formulations/element_pair_contact.hpp"
 
+#include "tests/test_support.hpp"
+
 namespace bc {
 namespace {
-
-std::string scene_path(const std::string& relative) {
-  return std::string(BEAMCONTACT_SOURCE_DIR) + "/benchmarks/scenes/" + relative;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // Replace the one occurrence of `from` in `text` (fails the test if it is missing).
 std::string replace_once(std::string text, const std::string& from, const std::string& to) {
