@@ -176,6 +176,22 @@ double superellipse_torsion_constant_numeric(double a, double b, double n) {
   return (4.0 * j_fine - j_coarse) / 3.0;
 }
 
+namespace {
+
+// Largest distance of the boundary from the centre (between the axes for n > 2).
+double bounding_radius_of(double a, double b, double n) {
+  const double major = std::max(a, b);
+  const double minor = std::min(a, b);
+  if (n == 2.0) return major;
+  const double log_s = 2.0 / (n - 2.0) * std::log(major / minor);
+  const double s_pow_minus_n = std::exp(-n * log_s);
+  const double u = std::pow(1.0 + s_pow_minus_n, -1.0 / n);
+  const double minor_over_s = minor * std::exp(-log_s);
+  return u * std::sqrt(major * major + minor_over_s * minor_over_s);
+}
+
+}  // namespace
+
 SuperellipseSection::SuperellipseSection(double a, double b, double n, double shear_factor)
     : a_(a), b_(b), n_(n), shear_factor_(shear_factor) {
   const char* context = "SuperellipseSection";
@@ -192,6 +208,7 @@ SuperellipseSection::SuperellipseSection(double a, double b, double n, double sh
   inertia_1_ = inertia_factor * a * b * b * b;
   inertia_2_ = inertia_factor * a * a * a * b;
   torsion_ = n == 2.0 ? ellipse_torsion_constant(a, b) : superellipse_torsion_constant_numeric(a, b, n);
+  bounding_radius_ = bounding_radius_of(a, b, n);
 }
 
 // ρ = (|C|ⁿ + |S|ⁿ)^(−1/n) with C = cos θ, S = sin θ. Work with g = ln ρ:
@@ -266,17 +283,6 @@ double SuperellipseSection::equivalent_radius() const { return std::sqrt(area_ /
 // A ≥ B the semi-axes ordered, is the maximum: v = (1 + sⁿ)^(−1/n) — written
 // with s ≥ 1 as u = (1 + s⁻ⁿ)^(−1/n) so that nothing overflows as n → 2 —
 // and R² = u² (A² + B²/s²). (For a = b and n → ∞ this is the corner, √2 a.)
-double SuperellipseSection::bounding_radius() const {
-  const double major = std::max(a_, b_);
-  const double minor = std::min(a_, b_);
-  if (n_ == 2.0) return major;
-  const double log_s = 2.0 / (n_ - 2.0) * std::log(major / minor);
-  const double s_pow_minus_n = std::exp(-n_ * log_s);
-  const double u = std::pow(1.0 + s_pow_minus_n, -1.0 / n_);
-  const double minor_over_s = minor * std::exp(-log_s);
-  return u * std::sqrt(major * major + minor_over_s * minor_over_s);
-}
-
 void SuperellipseSection::override_constants(double area, double inertia_1, double inertia_2,
                                              double torsion_constant) {
   for (double value : {area, inertia_1, inertia_2, torsion_constant}) {

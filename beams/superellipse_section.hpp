@@ -76,12 +76,13 @@ class SuperellipseSection {
   /// Largest distance of the boundary from the centre (bounding radius), in closed
   /// form: max(a, b) for n = 2, but for n > 2 the farthest point lies between the
   /// axes (2^(1/2 − 1/n) a for a = b, up to √(a² + b²) as n → ∞).
-  double bounding_radius() const;
+  double bounding_radius() const { return bounding_radius_; }
 
  private:
   double a_, b_, n_, shear_factor_;
   double area_ = 0.0, inertia_1_ = 0.0, inertia_2_ = 0.0, torsion_ = 0.0;
   bool overridden_ = false;
+  double bounding_radius_ = 0.0;
 };
 
 /// Saint-Venant torsion constant of the superellipse by a finite-difference solve of

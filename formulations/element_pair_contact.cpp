@@ -198,9 +198,29 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
   //    points coincide (within the section size), keep the pair whose point lies
   //    inside its elements (deepest if several), else the one overshooting least
   //    (a convex element end, where the true point is the shared node).
+  //    Only contributions touching an element of p or one next to it can be its
+  //    neighbours, so they are looked up by element instead of comparing all pairs.
   std::vector<char> kept(contributions_.size(), 1);
+  std::unordered_map<int, std::vector<std::size_t>> by_element;
   for (std::size_t i = 0; i < contributions_.size(); ++i) {
-    for (std::size_t j = i + 1; j < contributions_.size(); ++j) {
+    by_element[contributions_[i].pair.element_a].push_back(i);
+    by_element[contributions_[i].pair.element_b].push_back(i);
+  }
+  std::vector<std::size_t> nearby;
+  for (std::size_t i = 0; i < contributions_.size(); ++i) {
+    nearby.clear();
+    const int element = contributions_[i].pair.element_a;
+    for (const int side : {0, -1, 1}) {
+      const int around = side == 0 ? element : neighbour_element(model, element, side);
+      const auto found = by_element.find(around);
+      if (found == by_element.end()) continue;
+      for (const std::size_t j : found->second) {
+        if (j > i) nearby.push_back(j);
+      }
+    }
+    std::sort(nearby.begin(), nearby.end());
+    nearby.erase(std::unique(nearby.begin(), nearby.end()), nearby.end());
+    for (const std::size_t j : nearby) {
       if (!kept[i] || !kept[j]) continue;
       const Contribution& p = contributions_[i];
       const Contribution& q = contributions_[j];
