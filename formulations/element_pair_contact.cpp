@@ -91,7 +91,6 @@ CandidatePair ElementPairContact::hand_over(const Model& model, const CandidateP
     neighbour = CandidatePair{element_b, element_a};
     std::swap(moved.coordinates[0], moved.coordinates[2]);
     std::swap(moved.coordinates[1], moved.coordinates[3]);
-    moved.normal = -moved.normal;
   }
   const auto existing = trial_history_.find(key(neighbour));
   if (existing != trial_history_.end() && existing->second.penetrating) return CandidatePair{};

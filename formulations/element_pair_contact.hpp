@@ -48,7 +48,6 @@ struct PairHistory {
   Eigen::Vector4d coordinates = Eigen::Vector4d::Zero();  ///< last local solution (formulation-defined)
   bool has_coordinates = false;
   bool penetrating = false;  ///< the pair was in contact (negative gap)
-  Vec3 normal = Vec3::Zero();  ///< last contact normal, for sign tracking
   bool carried = false;  ///< the manager assembled this pair's contact last time (set by the manager)
 };
 

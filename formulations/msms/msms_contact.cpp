@@ -52,7 +52,6 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state, con
   }
   out.history.coordinates = local.c;
   out.history.has_coordinates = true;
-  out.history.normal = local.normal;
   out.history.penetrating = result.active;
   if (!result.active) return;
 
