@@ -78,7 +78,8 @@ void commit_beam_element_state(BeamElementState& state, const std::array<Vec3, N
 /// Strains η and curvatures κ [1/m] at each Gauss point (material frame), as in
 /// beam_element_forces, for output and tests; entries past gauss_count are zero.
 template <int NumNodes>
-void beam_element_strains(const BeamElementState& state, const std::array<Vec3, NumNodes>& positions,
+void beam_element_strains(const BeamElementState& state,
+                          const std::array<Vec3, NumNodes>& positions,
                           const std::array<Vec3, NumNodes>& alphas, std::array<Vec3, 2>& strain,
                           std::array<Vec3, 2>& curvature);
 

@@ -57,8 +57,8 @@ struct Element {
 
 struct Beam {
   std::string name;
-  int section = -1;   ///< index into Model::sections
-  int material = -1;  ///< index into Model::materials
+  int section = -1;           ///< index into Model::sections
+  int material = -1;          ///< index into Model::materials
   std::vector<int> nodes;     ///< in order along the beam
   std::vector<int> elements;  ///< in order along the beam
 };
@@ -93,16 +93,16 @@ struct LoadStep {
   std::string name;
   double end_time = 1.0;
   int substeps = 1;
-  bool adaptive = true;      ///< bisection on failure and growth after easy sub-steps
-  int max_bisections = 10;   ///< smallest sub-step = initial sub-step / 2^max_bisections
+  bool adaptive = true;     ///< bisection on failure and growth after easy sub-steps
+  int max_bisections = 10;  ///< smallest sub-step = initial sub-step / 2^max_bisections
   std::vector<PrescribedMotion> motions;
   std::vector<NodalLoad> loads;
 };
 
 struct SolverSettings {
-  double residual_tolerance = 1e-6;   ///< L-error bound [N], absolute floor
-  double relative_tolerance = 1e-10;  ///< L-error relative to the largest force seen
-  double increment_tolerance = 1e-10; ///< D-error bound [m or rad]
+  double residual_tolerance = 1e-6;    ///< L-error bound [N], absolute floor
+  double relative_tolerance = 1e-10;   ///< L-error relative to the largest force seen
+  double increment_tolerance = 1e-10;  ///< D-error bound [m or rad]
   int max_iterations = 25;
   int easy_iterations = 4;  ///< a sub-step converged in ≤ this many lets the next grow ×2
 };

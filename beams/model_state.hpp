@@ -14,11 +14,11 @@
 namespace bc {
 
 struct ModelState {
-  std::vector<Vec3> position_converged;   ///< x⁰ per node [m]
-  std::vector<Mat3> rotation_converged;   ///< Q⁰ per node
-  std::vector<Vec3> rotation_total;       ///< unwrapped total rotation vector per node, at x⁰ [rad]
-  Eigen::VectorXd increment;              ///< [u, α] per node of the current sub-step
-  std::vector<BeamElementState> elements; ///< Gauss-point histories
+  std::vector<Vec3> position_converged;  ///< x⁰ per node [m]
+  std::vector<Mat3> rotation_converged;  ///< Q⁰ per node
+  std::vector<Vec3> rotation_total;  ///< unwrapped total rotation vector per node, at x⁰ [rad]
+  Eigen::VectorXd increment;         ///< [u, α] per node of the current sub-step
+  std::vector<BeamElementState> elements;  ///< Gauss-point histories
 
   Vec3 displacement_increment(int node) const { return increment.segment<3>(kDofsPerNode * node); }
   Vec3 rodrigues_increment(int node) const { return increment.segment<3>(kDofsPerNode * node + 3); }

@@ -113,7 +113,7 @@ struct StepConstraints {
   std::vector<char> constrained;  // per global DOF
   std::vector<int> free_index;    // global DOF → reduced index, −1 if constrained
   int free_count = 0;
-  int id = 0;                     // distinguishes the constraint sets of a run
+  int id = 0;  // distinguishes the constraint sets of a run
 };
 
 StepConstraints constraints_of(const Model& model, const LoadStep& step) {
@@ -197,8 +197,13 @@ class Solver {
  public:
   Solver(const Model& model, ModelState& state, ForceContribution* contact,
          const SolveObserver& observer)
-      : model_(model), state_(state), contact_(contact), observer_(observer),
-        assembly_(model.dof_count()), size_(model_size(model)), roundoff_(roundoff_force(model, size_)) {}
+      : model_(model),
+        state_(state),
+        contact_(contact),
+        observer_(observer),
+        assembly_(model.dof_count()),
+        size_(model_size(model)),
+        roundoff_(roundoff_force(model, size_)) {}
 
   SolveResult run() {
     double step_start = 0.0;
@@ -244,10 +249,12 @@ class Solver {
       state_.increment.setZero();
       if (!step.adaptive || level >= step.max_bisections) {
         std::ostringstream message;
-        message << "step '" << step.name << "': sub-step from t = " << time << " to t = " << new_time
-                << " failed (" << outcome.failure << ")";
-        if (step.adaptive) message << " after " << level << " bisections";
-        else message << "; the step is not adaptive, so it was not bisected";
+        message << "step '" << step.name << "': sub-step from t = " << time
+                << " to t = " << new_time << " failed (" << outcome.failure << ")";
+        if (step.adaptive)
+          message << " after " << level << " bisections";
+        else
+          message << "; the step is not adaptive, so it was not bisected";
         result_.failure = message.str();
         return false;
       }
@@ -308,13 +315,14 @@ class Solver {
         if (!constraints.constrained[dof]) l_error = std::max(l_error, std::abs(residual[dof]));
       }
       const double force_scale = residual.lpNorm<Eigen::Infinity>();
-      const double tolerance = std::max({settings.residual_tolerance,
-                                         settings.relative_tolerance * force_scale, roundoff_});
+      const double tolerance = std::max(
+          {settings.residual_tolerance, settings.relative_tolerance * force_scale, roundoff_});
       if (iteration > 0 && observer_.on_iteration) {
         observer_.on_iteration(NewtonRecord{substep, time, iteration, l_error, d_error});
       }
       const bool small_increment = d_error <= settings.increment_tolerance * size_;
-      if (l_error <= tolerance && (iteration == 0 || small_increment || l_error <= 1e-3 * tolerance)) {
+      if (l_error <= tolerance &&
+          (iteration == 0 || small_increment || l_error <= 1e-3 * tolerance)) {
         outcome.converged = true;
         return outcome;
       }
@@ -404,7 +412,8 @@ class Solver {
       if (row < 0 || col < 0) continue;
       const int* begin = reduced_.innerIndexPtr() + reduced_.outerIndexPtr()[col];
       const int* end = reduced_.innerIndexPtr() + reduced_.outerIndexPtr()[col + 1];
-      pattern_slots_[k] = static_cast<int>(std::lower_bound(begin, end, row) - reduced_.innerIndexPtr());
+      pattern_slots_[k] =
+          static_cast<int>(std::lower_bound(begin, end, row) - reduced_.innerIndexPtr());
     }
     pattern_constraints_ = constraints.id;
   }

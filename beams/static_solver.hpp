@@ -49,11 +49,11 @@ struct NodeReaction {
 
 struct SolveResult {
   bool converged = false;
-  int substeps = 0;            ///< converged sub-steps
-  int bisections = 0;          ///< total
-  int newton_iterations = 0;   ///< total over all attempts
-  double final_time = 0.0;     ///< time of the last converged sub-step
-  std::string failure;         ///< empty when converged
+  int substeps = 0;           ///< converged sub-steps
+  int bisections = 0;         ///< total
+  int newton_iterations = 0;  ///< total over all attempts
+  double final_time = 0.0;    ///< time of the last converged sub-step
+  std::string failure;        ///< empty when converged
   double linear_solve_time_s = 0.0;
   double assembly_time_s = 0.0;
   double contact_time_s = 0.0;

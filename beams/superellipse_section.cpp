@@ -130,7 +130,8 @@ double torsion_constant_on_grid(double a, double b, double n, int cells) {
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> solver;
   solver.compute(negative_laplacian);
   if (solver.info() != Eigen::Success) {
-    throw std::runtime_error("superellipse_torsion_constant_numeric: sparse LU factorization failed");
+    throw std::runtime_error(
+        "superellipse_torsion_constant_numeric: sparse LU factorization failed");
   }
   const Eigen::VectorXd phi = solver.solve(Eigen::VectorXd::Constant(unknowns, 2.0));
 
@@ -207,7 +208,8 @@ SuperellipseSection::SuperellipseSection(double a, double b, double n, double sh
   const double inertia_factor = 4.0 * g1 * g3 / (n * n * std::tgamma(1.0 + 4.0 / n));
   inertia_1_ = inertia_factor * a * b * b * b;
   inertia_2_ = inertia_factor * a * a * a * b;
-  torsion_ = n == 2.0 ? ellipse_torsion_constant(a, b) : superellipse_torsion_constant_numeric(a, b, n);
+  torsion_ =
+      n == 2.0 ? ellipse_torsion_constant(a, b) : superellipse_torsion_constant_numeric(a, b, n);
   bounding_radius_ = bounding_radius_of(a, b, n);
 }
 
@@ -264,8 +266,8 @@ SectionPoint SuperellipseSection::point(double theta) const {
   const ThetaDerivatives r = rho(theta);
   const double c = std::cos(theta);
   const double s = std::sin(theta);
-  const Eigen::Vector3d e(a_ * c, b_ * s, 0.0);      // e(θ)
-  const Eigen::Vector3d e1(-a_ * s, b_ * c, 0.0);    // e'(θ);  e'' = −e, e''' = −e'
+  const Eigen::Vector3d e(a_ * c, b_ * s, 0.0);    // e(θ)
+  const Eigen::Vector3d e1(-a_ * s, b_ * c, 0.0);  // e'(θ);  e'' = −e, e''' = −e'
   SectionPoint p;
   p.c = r.value * e;
   p.c1 = r.d1 * e + r.value * e1;
@@ -274,7 +276,9 @@ SectionPoint SuperellipseSection::point(double theta) const {
   return p;
 }
 
-double SuperellipseSection::equivalent_radius() const { return std::sqrt(area_ / std::numbers::pi); }
+double SuperellipseSection::equivalent_radius() const {
+  return std::sqrt(area_ / std::numbers::pi);
+}
 
 // Maximize a²u² + b²v² on uⁿ + vⁿ = 1, u, v ≥ 0 (u = x/a, v = y/b). For n = 2
 // the maximum is at an end of a semi-axis: max(a, b). For n > 2 both ends are

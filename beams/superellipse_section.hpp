@@ -34,10 +34,10 @@ struct ThetaDerivatives {
 
 /// Point c(θ) of the section boundary and its θ-derivatives, in the section frame.
 struct SectionPoint {
-  Eigen::Vector3d c;    ///< c(θ)
-  Eigen::Vector3d c1;   ///< c'(θ)
-  Eigen::Vector3d c2;   ///< c''(θ)
-  Eigen::Vector3d c3;   ///< c'''(θ)
+  Eigen::Vector3d c;   ///< c(θ)
+  Eigen::Vector3d c1;  ///< c'(θ)
+  Eigen::Vector3d c2;  ///< c''(θ)
+  Eigen::Vector3d c3;  ///< c'''(θ)
 };
 
 class SuperellipseSection {
@@ -60,8 +60,8 @@ class SuperellipseSection {
   SectionPoint point(double theta) const;
 
   double area() const { return area_; }
-  double inertia_1() const { return inertia_1_; }   ///< I1 = ∫ y² dA
-  double inertia_2() const { return inertia_2_; }   ///< I2 = ∫ x² dA
+  double inertia_1() const { return inertia_1_; }  ///< I1 = ∫ y² dA
+  double inertia_2() const { return inertia_2_; }  ///< I2 = ∫ x² dA
   double torsion_constant() const { return torsion_; }
   double shear_area() const { return shear_factor_ * area_; }
   /// Replace the stiffness constants by given values (e.g. a true square section

@@ -12,7 +12,8 @@ void SystemAssembly::clear(bool with_tangent) {
 
 void SystemAssembly::add_residual(std::span<const int> dofs,
                                   const Eigen::Ref<const Eigen::VectorXd>& r) {
-  for (std::size_t i = 0; i < dofs.size(); ++i) residual_[dofs[i]] += r[static_cast<Eigen::Index>(i)];
+  for (std::size_t i = 0; i < dofs.size(); ++i)
+    residual_[dofs[i]] += r[static_cast<Eigen::Index>(i)];
 }
 
 void SystemAssembly::add(std::span<const int> dofs, const Eigen::Ref<const Eigen::VectorXd>& r,

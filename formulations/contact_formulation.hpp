@@ -22,11 +22,11 @@ namespace bc {
 
 /// Outcome of one local (closest-point) problem. Every outcome is reported.
 enum class LocalStatus {
-  converged,         ///< a proper contact point
-  outside_element,   ///< ζ outside [−1, 1]: belongs to a neighbouring pair
-  intersection_root, ///< g = 0 spurious root on an intersection curve
-  near_parallel,     ///< H singular or near-singular: the point is not unique
-  not_converged,     ///< iteration cap reached or non-finite values
+  converged,            ///< a proper contact point
+  outside_element,      ///< ζ outside [−1, 1]: belongs to a neighbouring pair
+  intersection_root,    ///< g = 0 spurious root on an intersection curve
+  near_parallel,        ///< H singular or near-singular: the point is not unique
+  not_converged,        ///< iteration cap reached or non-finite values
   normals_not_opposed,  ///< n_A · n_B ≥ 0 at the solution: not a contact configuration
 };
 inline constexpr int kLocalStatusCount = 6;
@@ -45,10 +45,11 @@ struct ContactReport {
 
 /// Contact parameters read from a scene's [contact] table.
 struct ContactSettings {
-  std::string formulation = "none";  ///< none | msms | point_to_point | line_to_line | node_to_surface
-  double penalty = 0.0;              ///< ε [N/m] (line_to_line: [N/m²] per unit length)
-  double margin = -1.0;              ///< broad-phase inflation [m]; < 0: automatic
-  double local_tolerance = 1e-12;    ///< on the local residual, relative to section size
+  std::string formulation =
+      "none";            ///< none | msms | point_to_point | line_to_line | node_to_surface
+  double penalty = 0.0;  ///< ε [N/m] (line_to_line: [N/m²] per unit length)
+  double margin = -1.0;  ///< broad-phase inflation [m]; < 0: automatic
+  double local_tolerance = 1e-12;  ///< on the local residual, relative to section size
   int local_max_iterations = 50;
   int line_to_line_gauss_points = 5;      ///< per slave element
   int node_to_surface_points_zeta = 8;    ///< slave points along each element

@@ -113,7 +113,8 @@ namespace {
 
 // How far the pair's contact point lies beyond its elements' ends (0: inside).
 double overshoot(const PairHistory& history) {
-  return std::max({0.0, std::abs(history.coordinates[0]) - 1.0, std::abs(history.coordinates[2]) - 1.0});
+  return std::max(
+      {0.0, std::abs(history.coordinates[0]) - 1.0, std::abs(history.coordinates[2]) - 1.0});
 }
 
 // Two elements on the same beam, next to each other.
@@ -126,15 +127,18 @@ bool adjacent(const Model& model, int e, int f) {
 // Pairs that can carry the same physical contact across an element end.
 bool neighbouring_pairs(const Model& model, const CandidatePair& p, const CandidatePair& q) {
   const auto same_or_adjacent = [&](int e, int f) { return e == f || adjacent(model, e, f); };
-  const bool direct = same_or_adjacent(p.element_a, q.element_a) && same_or_adjacent(p.element_b, q.element_b);
-  const bool crossed = same_or_adjacent(p.element_a, q.element_b) && same_or_adjacent(p.element_b, q.element_a);
+  const bool direct =
+      same_or_adjacent(p.element_a, q.element_a) && same_or_adjacent(p.element_b, q.element_b);
+  const bool crossed =
+      same_or_adjacent(p.element_a, q.element_b) && same_or_adjacent(p.element_b, q.element_a);
   return !(p == q) && (direct || crossed);
 }
 
 }  // namespace
 
-void ElementPairContact::evaluate(const Model& model, const ModelState& state, const CandidatePair& pair,
-                                  bool with_tangent, std::vector<CandidatePair>& handed_to) {
+void ElementPairContact::evaluate(const Model& model, const ModelState& state,
+                                  const CandidatePair& pair, bool with_tangent,
+                                  std::vector<CandidatePair>& handed_to) {
   const std::uint64_t pair_key = key(pair);
   const auto found = trial_history_.find(pair_key);
   const PairHistory* previous = found == trial_history_.end() ? nullptr : &found->second;
@@ -155,7 +159,8 @@ void ElementPairContact::evaluate(const Model& model, const ModelState& state, c
     const CandidatePair neighbour = hand_over(model, pair, before, evaluation_.history.coordinates);
     if (neighbour.element_a >= 0) handed_to.push_back(neighbour);
   }
-  if (evaluation_.contributes) contributions_.push_back(Contribution{pair, evaluation_, carried_before});
+  if (evaluation_.contributes)
+    contributions_.push_back(Contribution{pair, evaluation_, carried_before});
 }
 
 bool ElementPairContact::assemble(const Model& model, const ModelState& state,
@@ -224,13 +229,16 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
       const Contribution& p = contributions_[i];
       const Contribution& q = contributions_[j];
       if (!neighbouring_pairs(model, p.pair, q.pair)) continue;
-      const double size = std::max(model.section_of(model.elements[p.pair.element_a]).bounding_radius(),
-                                   model.section_of(model.elements[p.pair.element_b]).bounding_radius());
+      const double size =
+          std::max(model.section_of(model.elements[p.pair.element_a]).bounding_radius(),
+                   model.section_of(model.elements[p.pair.element_b]).bounding_radius());
       if (p.evaluation.points.empty() || q.evaluation.points.empty() ||
-          (p.evaluation.points.front().point_a - q.evaluation.points.front().point_a).norm() > size) {
+          (p.evaluation.points.front().point_a - q.evaluation.points.front().point_a).norm() >
+              size) {
         continue;
       }
-      const double over_p = overshoot(p.evaluation.history), over_q = overshoot(q.evaluation.history);
+      const double over_p = overshoot(p.evaluation.history),
+                   over_q = overshoot(q.evaluation.history);
       bool keep_p;
       if (over_p != over_q) {
         keep_p = over_p < over_q;
@@ -278,7 +286,8 @@ void ElementPairContact::commit(const Model&, const ModelState&) {
   }
   trial_history_ = committed_history_;
   committed_reports_ = trial_reports_;
-  for (int s = 0; s < kLocalStatusCount; ++s) statistics_.status_counts[s] += trial_status_counts_[s];
+  for (int s = 0; s < kLocalStatusCount; ++s)
+    statistics_.status_counts[s] += trial_status_counts_[s];
   statistics_.active_contacts_max =
       std::max(statistics_.active_contacts_max, static_cast<int>(committed_reports_.size()));
   statistics_.local_iterations_max =

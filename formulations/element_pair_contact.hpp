@@ -41,14 +41,17 @@ namespace bc {
 /// Largest pair block: two 3-node elements.
 inline constexpr int kMaxPairDofs = 2 * 3 * kDofsPerNode;
 using PairVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairDofs, 1>;
-using PairMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPairDofs, kMaxPairDofs>;
+using PairMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPairDofs, kMaxPairDofs>;
 
 /// History a formulation keeps per element pair between Newton iterations and sub-steps.
 struct PairHistory {
-  Eigen::Vector4d coordinates = Eigen::Vector4d::Zero();  ///< last local solution (formulation-defined)
+  Eigen::Vector4d coordinates =
+      Eigen::Vector4d::Zero();  ///< last local solution (formulation-defined)
   bool has_coordinates = false;
   bool penetrating = false;  ///< the pair was in contact (negative gap)
-  bool carried = false;  ///< the manager assembled this pair's contact last time (set by the manager)
+  bool carried =
+      false;  ///< the manager assembled this pair's contact last time (set by the manager)
 };
 
 /// What evaluate_pair() returns for one pair.
@@ -63,7 +66,8 @@ struct PairEvaluation {
   int local_iterations = 0;
   double penetration = 0.0;  ///< ≥ 0 [m], largest over the pair's points
   PairHistory history;       ///< to be kept for the next iteration / sub-step
-  std::vector<ContactReport> points;  ///< active contact points (beam/element fields filled by the manager)
+  std::vector<ContactReport>
+      points;  ///< active contact points (beam/element fields filled by the manager)
   void reset();
 };
 
@@ -91,7 +95,8 @@ class ElementPairContact : public ContactFormulation {
   /// history (last iteration of this sub-step, or the last converged sub-step), or
   /// null for a new pair.
   virtual void evaluate_pair(const Model& model, const ModelState& state, const CandidatePair& pair,
-                             const PairHistory* previous, bool with_tangent, PairEvaluation& out) = 0;
+                             const PairHistory* previous, bool with_tangent,
+                             PairEvaluation& out) = 0;
 
  private:
   static std::uint64_t key(const CandidatePair& pair);
@@ -110,8 +115,8 @@ class ElementPairContact : public ContactFormulation {
   /// Hand the history of a pair whose contact left it across an element end to the
   /// neighbouring pair; returns the neighbour (element_a < 0 if none or if the
   /// neighbour already carries a contact of its own).
-  CandidatePair hand_over(const Model& model, const CandidatePair& pair, const PairHistory& previous,
-                          const Eigen::Vector4d& exit_coordinates);
+  CandidatePair hand_over(const Model& model, const CandidatePair& pair,
+                          const PairHistory& previous, const Eigen::Vector4d& exit_coordinates);
   void update_broad_phase(const Model& model, const ModelState& state);
 
   ContactSettings settings_;

@@ -18,11 +18,13 @@ namespace {
 constexpr int kExitNotConverged = 1;
 constexpr int kExitBadInput = 2;
 
-int run_command(const std::string& scene_file, const std::string& out, const std::string& formulation,
-                std::optional<double> penalty, bool no_vtk, bool quiet) {
+int run_command(const std::string& scene_file, const std::string& out,
+                const std::string& formulation, std::optional<double> penalty, bool no_vtk,
+                bool quiet) {
   bc::Scene scene = bc::read_scene(scene_file);
   bc::RunOptions options;
-  options.output_dir = out.empty() ? std::filesystem::path("runs") / scene.name : std::filesystem::path(out);
+  options.output_dir =
+      out.empty() ? std::filesystem::path("runs") / scene.name : std::filesystem::path(out);
   if (!formulation.empty()) options.formulation = formulation;
   options.penalty = penalty;
   if (no_vtk) options.vtk = false;
@@ -30,7 +32,8 @@ int run_command(const std::string& scene_file, const std::string& out, const std
   const bc::RunOutcome outcome = bc::run_scene(std::move(scene), options);
   const bc::SolveResult& solve = outcome.solve;
   if (solve.converged) {
-    std::fprintf(stderr, "%s: converged, %d sub-steps, %d Newton iterations, %d bisections, %.3f s -> %s\n",
+    std::fprintf(stderr,
+                 "%s: converged, %d sub-steps, %d Newton iterations, %d bisections, %.3f s -> %s\n",
                  scene_file.c_str(), solve.substeps, solve.newton_iterations, solve.bisections,
                  outcome.wall_time_s, outcome.output_dir.string().c_str());
     return 0;
@@ -65,7 +68,8 @@ int main(int argc, char** argv) {
   check->add_option("scenes", check_files, "scene files (TOML)")->required();
 
   std::string suite_name, results_dir = "results", runs_dir = "runs";
-  CLI::App* suite = app.add_subcommand("suite", "run a named suite and write its tables and figures");
+  CLI::App* suite =
+      app.add_subcommand("suite", "run a named suite and write its tables and figures");
   suite->add_option("name", suite_name, "suite name (" + bc::suite_names() + ")")->required();
   suite->add_option("--results", results_dir, "folder for tables and figures");
   suite->add_option("--runs", runs_dir, "folder for the individual runs");
@@ -77,14 +81,17 @@ int main(int argc, char** argv) {
       for (const std::string& file : check_files) {
         bc::Scene scene = bc::read_scene(file);
         bc::apply_run_options(scene, bc::RunOptions{});
-        std::printf("%s: ok (%zu beams, %zu elements, %zu nodes, %zu steps, contact %s)\n", file.c_str(),
-                    scene.model.beams.size(), scene.model.elements.size(), scene.model.nodes.size(),
-                    scene.model.steps.size(), scene.contact.formulation.c_str());
+        std::printf("%s: ok (%zu beams, %zu elements, %zu nodes, %zu steps, contact %s)\n",
+                    file.c_str(), scene.model.beams.size(), scene.model.elements.size(),
+                    scene.model.nodes.size(), scene.model.steps.size(),
+                    scene.contact.formulation.c_str());
       }
       return 0;
     }
     if (*suite) {
-      return bc::run_suite(suite_name, BEAMCONTACT_SOURCE_DIR, results_dir, runs_dir) ? 0 : kExitNotConverged;
+      return bc::run_suite(suite_name, BEAMCONTACT_SOURCE_DIR, results_dir, runs_dir)
+                 ? 0
+                 : kExitNotConverged;
     }
   } catch (const bc::SceneError& error) {
     std::fprintf(stderr, "error: %s\n", error.what());

@@ -23,7 +23,6 @@ struct OutputTimer {
   }
 };
 
-
 namespace fs = std::filesystem;
 
 constexpr int kCsvDigits = 15;
@@ -405,8 +404,9 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   summary["newton_iterations"] = result.newton_iterations;
   summary["wall_time_s"] = finite_or_null(wall_time_s);
   summary["output_time_s"] = finite_or_null(output_time_s_);
-  summary["solve_time_s"] = std::isfinite(wall_time_s) ? nlohmann::json(wall_time_s - output_time_s_)
-                                                      : nlohmann::json(nullptr);
+  summary["solve_time_s"] = std::isfinite(wall_time_s)
+                                ? nlohmann::json(wall_time_s - output_time_s_)
+                                : nlohmann::json(nullptr);
   summary["final_time"] = finite_or_null(result.final_time);
   summary["failure"] = result.failure;
   summary["assembly_time_s"] = finite_or_null(result.assembly_time_s);

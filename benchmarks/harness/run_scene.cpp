@@ -17,7 +17,8 @@ namespace {
 // One progress line on stderr, rewritten in place; silent when stderr is not a terminal.
 class ProgressLine {
  public:
-  ProgressLine(std::string scene, bool wanted) : scene_(std::move(scene)), enabled_(wanted && isatty(2)) {}
+  ProgressLine(std::string scene, bool wanted)
+      : scene_(std::move(scene)), enabled_(wanted && isatty(2)) {}
   ~ProgressLine() {
     if (enabled_ && written_) std::fputc('\n', stderr);
   }
@@ -41,8 +42,9 @@ void apply_run_options(Scene& scene, const RunOptions& options) {
   if (options.formulation) scene.contact.formulation = *options.formulation;
   if (options.penalty) {
     if (!(*options.penalty > 0.0) || !std::isfinite(*options.penalty)) {
-      throw SceneError(scene.source.string(), "--penalty",
-                       "expected a finite penalty > 0 [N/m], found " + std::to_string(*options.penalty));
+      throw SceneError(
+          scene.source.string(), "--penalty",
+          "expected a finite penalty > 0 [N/m], found " + std::to_string(*options.penalty));
     }
     scene.contact.penalty = *options.penalty;
   }
@@ -56,7 +58,8 @@ void apply_run_options(Scene& scene, const RunOptions& options) {
 
 RunOutcome run_scene(Scene scene, const RunOptions& options) {
   apply_run_options(scene, options);
-  std::unique_ptr<ContactFormulation> contact = make_contact_formulation(scene.model, scene.contact);
+  std::unique_ptr<ContactFormulation> contact =
+      make_contact_formulation(scene.model, scene.contact);
 
   RunOutcome outcome;
   outcome.formulation = scene.contact.formulation;
@@ -88,8 +91,9 @@ RunOutcome run_scene(Scene scene, const RunOptions& options) {
   if (contact) outcome.contact = contact->statistics();
   if (outcome.solve.converged) {
     for (const ReferenceValue& reference : scene.references) {
-      const auto monitor = std::find_if(scene.model.monitors.begin(), scene.model.monitors.end(),
-                                        [&](const Monitor& m) { return m.name == reference.monitor; });
+      const auto monitor =
+          std::find_if(scene.model.monitors.begin(), scene.model.monitors.end(),
+                       [&](const Monitor& m) { return m.name == reference.monitor; });
       const int node = monitor->node;
       const Vec3 values = reference.component < 3 ? total_displacement(scene.model, state, node)
                                                   : state.rotation_total[node];

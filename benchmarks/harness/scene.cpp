@@ -80,26 +80,17 @@ std::vector<std::string> seen_keys(const Map& map) {
 
 std::string type_name(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
+    case toml::node_type::table: return "a table";
     case toml::node_type::array:
       return node.is_array_of_tables() ? "an array of tables" : "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a floating-point number";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    case toml::node_type::none:
-      break;
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a floating-point number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    case toml::node_type::none: break;
   }
   return "nothing";
 }
@@ -439,7 +430,8 @@ void SceneBuilder::read_sections(const TableReader& root) {
     SuperellipseSection section(a, b, n, shear_factor);
     // Optional explicit stiffness constants (the contact surface stays the superellipse).
     std::array<double, 4> constants{0.0, 0.0, 0.0, 0.0};
-    const std::array<const char*, 4> constant_keys{"area", "inertia_1", "inertia_2", "torsion_constant"};
+    const std::array<const char*, 4> constant_keys{"area", "inertia_1", "inertia_2",
+                                                   "torsion_constant"};
     bool any_constant = false;
     for (std::size_t k = 0; k < constant_keys.size(); ++k) {
       if (const auto value = reader.number(constant_keys[k])) {
@@ -448,7 +440,8 @@ void SceneBuilder::read_sections(const TableReader& root) {
         any_constant = true;
       }
     }
-    if (any_constant) section.override_constants(constants[0], constants[1], constants[2], constants[3]);
+    if (any_constant)
+      section.override_constants(constants[0], constants[1], constants[2], constants[3]);
     section_index[name] = static_cast<int>(scene.model.sections.size());
     scene.model.sections.push_back(NamedSection{name, section});
   }
@@ -671,18 +664,23 @@ void SceneBuilder::read_references(const TableReader& root) {
     const bool known_monitor =
         std::any_of(scene.model.monitors.begin(), scene.model.monitors.end(),
                     [&](const Monitor& m) { return m.name == reference.monitor; });
-    if (!known_monitor) reader.fail("monitor", "expected the name of a [[monitor]], found " + in_quotes(reference.monitor));
+    if (!known_monitor)
+      reader.fail("monitor",
+                  "expected the name of a [[monitor]], found " + in_quotes(reference.monitor));
     reference.quantity = reader.required_string("quantity");
     const auto found = std::find(quantities.begin(), quantities.end(), reference.quantity);
     if (found == quantities.end()) {
-      reader.fail("quantity", "expected one of ux, uy, uz, rx, ry, rz, found " + in_quotes(reference.quantity));
+      reader.fail("quantity",
+                  "expected one of ux, uy, uz, rx, ry, rz, found " + in_quotes(reference.quantity));
     }
     reference.component = static_cast<int>(found - quantities.begin());
     reference.value = reader.required_number("value");
     reference.scale = reader.number("scale").value_or(std::abs(reference.value));
-    reader.require("scale", reference.scale > 0.0, "a scale > 0 (needed when value is 0)", reference.scale);
+    reader.require("scale", reference.scale > 0.0, "a scale > 0 (needed when value is 0)",
+                   reference.scale);
     reference.tolerance = reader.number("tolerance").value_or(1e-3);
-    reader.require("tolerance", reference.tolerance > 0.0, "a relative tolerance > 0", reference.tolerance);
+    reader.require("tolerance", reference.tolerance > 0.0, "a relative tolerance > 0",
+                   reference.tolerance);
     reference.source = reader.string("source").value_or("");
     scene.references.push_back(reference);
   }

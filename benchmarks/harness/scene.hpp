@@ -40,7 +40,7 @@ struct ReferenceValue {
   double value = 0.0;
   double scale = 1.0;
   double tolerance = 1e-3;
-  std::string source;    ///< where the value comes from
+  std::string source;  ///< where the value comes from
 };
 
 struct Scene {

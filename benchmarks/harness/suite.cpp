@@ -78,7 +78,8 @@ std::vector<SuiteEntry> suite_entries(const std::string& name) {
   }
   const auto found = suites().find(name);
   if (found == suites().end()) {
-    throw std::invalid_argument("unknown suite '" + name + "' (expected one of " + suite_names() + ")");
+    throw std::invalid_argument("unknown suite '" + name + "' (expected one of " + suite_names() +
+                                ")");
   }
   return found->second;
 }
@@ -102,8 +103,9 @@ bool run_plots(const std::string& script, const std::filesystem::path& source_di
     std::fprintf(stderr, "warning: no python3 with matplotlib found; figures not made\n");
     return false;
   }
-  const std::string command = python + " '" + (source_dir / "benchmarks" / "plots" / script).string() +
-                              "' '" + runs.string() + "' '" + results.string() + "'";
+  const std::string command = python + " '" +
+                              (source_dir / "benchmarks" / "plots" / script).string() + "' '" +
+                              runs.string() + "' '" + results.string() + "'";
   return std::system(command.c_str()) == 0;
 }
 
@@ -130,7 +132,8 @@ bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
   table << "| scene | formulation | converged | sub-steps | Newton iterations | bisections | "
            "max penetration [m] | wall time [s] |\n|---|---|---|---|---|---|---|---|\n";
   std::ostringstream csv;
-  csv << "scene,formulation,converged,substeps,newton_iterations,bisections,max_penetration,wall_time_s\n";
+  csv << "scene,formulation,converged,substeps,newton_iterations,bisections,max_penetration,wall_"
+         "time_s\n";
   bool all_converged = true;
   std::ostringstream references;
   references << "| scene | monitor | quantity | computed | reference | error / scale | tolerance | "
@@ -138,7 +141,8 @@ bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
   bool any_reference = false;
   for (std::size_t i = 0; i < entries.size(); ++i) {
     Scene& scene = scenes[i];
-    const std::string label = scene.name + (entries[i].formulation.empty() ? "" : "_" + entries[i].formulation);
+    const std::string label =
+        scene.name + (entries[i].formulation.empty() ? "" : "_" + entries[i].formulation);
     std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, entries.size(), label.c_str());
     RunOptions options;
     options.output_dir = runs_dir / name / label;
@@ -147,23 +151,25 @@ bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
     all_converged = all_converged && outcome.solve.converged;
     const double penetration = outcome.has_contact ? outcome.contact.max_penetration : 0.0;
     char line[512];
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %d | %d | %s | %.3f |\n", scene.name.c_str(),
-                  outcome.formulation.c_str(), outcome.solve.converged ? "yes" : "**no**",
-                  outcome.solve.substeps, outcome.solve.newton_iterations, outcome.solve.bisections,
-                  outcome.has_contact ? std::to_string(penetration).c_str() : "–", outcome.wall_time_s);
+    std::snprintf(
+        line, sizeof line, "| %s | %s | %s | %d | %d | %d | %s | %.3f |\n", scene.name.c_str(),
+        outcome.formulation.c_str(), outcome.solve.converged ? "yes" : "**no**",
+        outcome.solve.substeps, outcome.solve.newton_iterations, outcome.solve.bisections,
+        outcome.has_contact ? std::to_string(penetration).c_str() : "–", outcome.wall_time_s);
     table << line;
     for (const ReferenceCheck& check : outcome.references) {
       any_reference = true;
       char reference_line[768];
-      std::snprintf(reference_line, sizeof reference_line, "| %s | %s | %s | %.9g | %.9g | %.2e | %.0e%s | %s |\n",
-                    scene.name.c_str(), check.reference.monitor.c_str(), check.reference.quantity.c_str(),
+      std::snprintf(reference_line, sizeof reference_line,
+                    "| %s | %s | %s | %.9g | %.9g | %.2e | %.0e%s | %s |\n", scene.name.c_str(),
+                    check.reference.monitor.c_str(), check.reference.quantity.c_str(),
                     check.computed, check.reference.value, check.error, check.reference.tolerance,
                     check.passed ? "" : " **exceeded**", check.reference.source.c_str());
       references << reference_line;
     }
-    csv << scene.name << ',' << outcome.formulation << ',' << (outcome.solve.converged ? 1 : 0) << ','
-        << outcome.solve.substeps << ',' << outcome.solve.newton_iterations << ',' << outcome.solve.bisections
-        << ',' << penetration << ',' << outcome.wall_time_s << '\n';
+    csv << scene.name << ',' << outcome.formulation << ',' << (outcome.solve.converged ? 1 : 0)
+        << ',' << outcome.solve.substeps << ',' << outcome.solve.newton_iterations << ','
+        << outcome.solve.bisections << ',' << penetration << ',' << outcome.wall_time_s << '\n';
     rows.push_back({{"scene", scene.name},
                     {"formulation", outcome.formulation},
                     {"converged", outcome.solve.converged},
@@ -176,7 +182,8 @@ bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
   }
   std::ostringstream readme;
   readme << "# Suite `" << name << "`\n\n"
-         << "Generated by `build/bin/beamcontact suite " << name << " --results results --runs runs` "
+         << "Generated by `build/bin/beamcontact suite " << name
+         << " --results results --runs runs` "
          << "(Release build) on " << machine_description() << ". Do not edit by hand.\n\n"
          << table.str();
   if (any_reference) {
@@ -185,7 +192,10 @@ bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
   const std::filesystem::path folder = results_dir / name;
   write_atomically(folder / "README.md", readme.str());
   write_atomically(folder / "summary.csv", csv.str());
-  write_atomically(folder / "summary.json", nlohmann::json{{"suite", name}, {"machine", machine_description()}, {"runs", rows}}.dump(2) + "\n");
+  write_atomically(
+      folder / "summary.json",
+      nlohmann::json{{"suite", name}, {"machine", machine_description()}, {"runs", rows}}.dump(2) +
+          "\n");
   if (name == "paper") run_plots("paper_figures.py", source_dir, runs_dir / name, folder);
   return all_converged;
 }

@@ -31,7 +31,6 @@ Model woven_fibres(int fibres_each_way) {
   return model;
 }
 
-
 void BM_BroadPhaseUpdateWeave(benchmark::State& bench) {
   const int fibres = static_cast<int>(bench.range(0));
   const Model model = woven_fibres(fibres);
@@ -52,7 +51,12 @@ void BM_BroadPhaseUpdateWeave(benchmark::State& bench) {
   bench.counters["elements"] = static_cast<double>(model.elements.size());
   bench.counters["candidates"] = static_cast<double>(broad_phase.candidates().size());
 }
-BENCHMARK(BM_BroadPhaseUpdateWeave)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BroadPhaseUpdateWeave)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(32)
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_BroadPhaseMovedBeyondMargin(benchmark::State& bench) {
   const int fibres = static_cast<int>(bench.range(0));

@@ -39,7 +39,8 @@ void BM_MsmsPairKernelWarmStart(benchmark::State& state) {
   const BenchmarkPair pair;
   MsmsPairResult result;
   const MsmsLocalOptions options;
-  msms_pair_kernel(pair.a, pair.b, 1e5, msms_initial_guess(pair.a, pair.b), false, options, true, result);
+  msms_pair_kernel(pair.a, pair.b, 1e5, msms_initial_guess(pair.a, pair.b), false, options, true,
+                   result);
   if (!result.active) state.SkipWithError("benchmark pair is not in contact");
   const Eigen::Vector4d converged = result.local.c;
   for (auto _ : state) {

@@ -48,13 +48,13 @@ using Matrix2x12 = Eigen::Matrix<double, 2, 12>;
 struct SurfacePoint {
   double zeta = 0.0;
   double theta = 0.0;
-  SectionPoint section;        ///< c(θ) and its θ-derivatives, section frame
-  Vec3 position;               ///< Γ [m]
-  Vec3 d_zeta;                 ///< Γ,ζ [m]
-  Vec3 d_theta;                ///< Γ,θ [m]
-  Vec3 d_zeta_theta;           ///< Γ,ζθ [m]
-  Vec3 d_theta_theta;          ///< Γ,θθ [m]   (Γ,ζζ = 0 identically)
-  Vec3 axis_point;             ///< x(ζ) = N1 x_1 + N2 x_2 [m]
+  SectionPoint section;  ///< c(θ) and its θ-derivatives, section frame
+  Vec3 position;         ///< Γ [m]
+  Vec3 d_zeta;           ///< Γ,ζ [m]
+  Vec3 d_theta;          ///< Γ,θ [m]
+  Vec3 d_zeta_theta;     ///< Γ,ζθ [m]
+  Vec3 d_theta_theta;    ///< Γ,θθ [m]   (Γ,ζζ = 0 identically)
+  Vec3 axis_point;       ///< x(ζ) = N1 x_1 + N2 x_2 [m]
 };
 
 /// The surface Γ(ζ, θ) of one element in its current configuration.

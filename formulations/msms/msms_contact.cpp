@@ -4,7 +4,8 @@
 
 namespace bc {
 
-ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& state, int element) {
+ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& state,
+                                          int element) {
   const Element& e = model.elements[element];
   ElementSurfaceNodes nodes;
   for (int end = 0; end < 2; ++end) {
@@ -26,8 +27,9 @@ MsmsContact::MsmsContact(const Model& model, const ContactSettings& settings)
   options_.zeta_tolerance = kPossibleNeighbourZeta;
 }
 
-void MsmsContact::evaluate_pair(const Model& model, const ModelState& state, const CandidatePair& pair,
-                                const PairHistory* previous, bool with_tangent, PairEvaluation& out) {
+void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
+                                const CandidatePair& pair, const PairHistory* previous,
+                                bool with_tangent, PairEvaluation& out) {
   const ElementSurfaceNodes a = element_surface_nodes(model, state, pair.element_a);
   const ElementSurfaceNodes b = element_surface_nodes(model, state, pair.element_b);
   const bool has_history = previous != nullptr && previous->has_coordinates;
@@ -35,7 +37,8 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state, con
   const bool was_penetrating = has_history && previous->penetrating;
 
   MsmsPairResult result;
-  msms_pair_kernel(a, b, settings().penalty, start, was_penetrating, options_, with_tangent, result);
+  msms_pair_kernel(a, b, settings().penalty, start, was_penetrating, options_, with_tangent,
+                   result);
   const MsmsLocalSolution& local = result.local;
 
   out.status = local.status;
@@ -44,7 +47,8 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state, con
   end_node_dofs(model, pair.element_a, out.dofs, 0);
   end_node_dofs(model, pair.element_b, out.dofs, 12);
 
-  if (local.status == LocalStatus::not_converged || local.status == LocalStatus::intersection_root) {
+  if (local.status == LocalStatus::not_converged ||
+      local.status == LocalStatus::intersection_root) {
     // Keep the old start; a pair that was in contact must be resolved.
     if (previous != nullptr) out.history = *previous;
     out.failed = was_penetrating;

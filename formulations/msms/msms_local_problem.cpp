@@ -21,7 +21,7 @@ constexpr double kOutsideSlack = 1e-3;    // |ζ| > 1 + zeta_tolerance + this: a
 constexpr int kMaxOutsideIterations = 8;  // consecutive minimization iterates outside: stop
 constexpr double kArmijo = 1e-4;
 constexpr int kMaxBacktracks = 40;
-constexpr double kAntiParallel = 1e-6;    // n_A·n_B ≤ −1 + this: normals anti-parallel
+constexpr double kAntiParallel = 1e-6;  // n_A·n_B ≤ −1 + this: normals anti-parallel
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 enum class PhaseOutcome { converged, intersection, escaped, failed };
@@ -69,7 +69,9 @@ bool leaving_element(const MsmsLocalOptions& options, const Vec4& previous, cons
   return false;
 }
 
-bool beyond(const Vec4& c, double limit) { return std::abs(c[0]) > limit || std::abs(c[2]) > limit; }
+bool beyond(const Vec4& c, double limit) {
+  return std::abs(c[0]) > limit || std::abs(c[2]) > limit;
+}
 
 // Scale a step so that |Δζ| ≤ 0.5 and |Δθ| ≤ 0.5 rad (direction kept).
 Vec4 bounded_step(const Vec4& step) {
@@ -93,7 +95,8 @@ bool intersecting(const Context& ctx, const MsmsLocalEvaluation& ev) {
 // far-side critical points (A's back against B's back, also with s < 0 and
 // anti-parallel normals) fail this test.
 bool inside_section(const BeamSurface& surface, double zeta, const Vec3& point) {
-  const Vec3 local = surface.interpolated_frame(zeta).partialPivLu().solve(point - surface.axis_point(zeta));
+  const Vec3 local =
+      surface.interpolated_frame(zeta).partialPivLu().solve(point - surface.axis_point(zeta));
   const SuperellipseSection& section = surface.section();
   return std::pow(std::abs(local[0] / section.a()), section.n()) +
              std::pow(std::abs(local[1] / section.b()), section.n()) <
@@ -145,7 +148,8 @@ PhaseOutcome minimize_distance(const Context& ctx, Vec4& c, int& iterations,
       }
       const Eigen::SelfAdjointEigenSolver<Mat4> eig(hs);
       if (eig.eigenvalues()[0] >= -1e-10) return PhaseOutcome::converged;
-      if (!leave_saddle(ctx, c, d.cwiseProduct(Vec4(eig.eigenvectors().col(0))), 0.5 * ev.g.squaredNorm())) {
+      if (!leave_saddle(ctx, c, d.cwiseProduct(Vec4(eig.eigenvectors().col(0))),
+                        0.5 * ev.g.squaredNorm())) {
         return PhaseOutcome::converged;
       }
       ++iterations;
@@ -299,7 +303,8 @@ void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
       min_abs_lower_bound > ctx.options.near_parallel_tolerance * reference) {
     out.near_parallel_measure = min_abs_lower_bound / reference;
   } else {
-    const Vec4 lambda = Eigen::SelfAdjointEigenSolver<Mat4>(hs, Eigen::EigenvaluesOnly).eigenvalues();
+    const Vec4 lambda =
+        Eigen::SelfAdjointEigenSolver<Mat4>(hs, Eigen::EigenvaluesOnly).eigenvalues();
     out.near_parallel_measure = lambda.cwiseAbs().minCoeff() / reference;
   }
   // Inertia (Sylvester): negative pivots of P (D H D) Pᵀ = L Dₗ Lᵀ.
@@ -310,7 +315,8 @@ void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
                           std::isfinite(out.near_parallel_measure);
   const bool tiny_gap = intersecting(ctx, ev);
   const bool anti_parallel = out.normal_a.dot(out.normal_b) <= -1.0 + kAntiParallel;
-  const bool converged = outcome == PhaseOutcome::converged || outcome == PhaseOutcome::intersection;
+  const bool converged =
+      outcome == PhaseOutcome::converged || outcome == PhaseOutcome::intersection;
   const double zeta_limit = 1.0 + ctx.options.zeta_tolerance;
   const bool inside = std::abs(out.c[0]) <= zeta_limit && std::abs(out.c[2]) <= zeta_limit;
   const bool opposed = out.normal_a.dot(out.normal_b) < 0.0;
@@ -423,9 +429,8 @@ void msms_normal_alignment_system(const BeamSurface& a, const BeamSurface& b,
   residual << pa.d_zeta.dot(n), pa.d_theta.dot(n), g.dot(pb.d_zeta), g.dot(pb.d_theta);
   jacobian << 0.0, pa.d_zeta_theta.dot(n), pa.d_zeta.dot(dn_dzeta), pa.d_zeta.dot(dn_dtheta),
       pa.d_zeta_theta.dot(n), pa.d_theta_theta.dot(n), pa.d_theta.dot(dn_dzeta),
-      pa.d_theta.dot(dn_dtheta),
-      pa.d_zeta.dot(pb.d_zeta), pa.d_theta.dot(pb.d_zeta), -pb.d_zeta.squaredNorm(),
-      -pb.d_theta.dot(pb.d_zeta) + g.dot(pb.d_zeta_theta),
+      pa.d_theta.dot(dn_dtheta), pa.d_zeta.dot(pb.d_zeta), pa.d_theta.dot(pb.d_zeta),
+      -pb.d_zeta.squaredNorm(), -pb.d_theta.dot(pb.d_zeta) + g.dot(pb.d_zeta_theta),
       pa.d_zeta.dot(pb.d_theta), pa.d_theta.dot(pb.d_theta),
       -pb.d_zeta.dot(pb.d_theta) + g.dot(pb.d_zeta_theta),
       -pb.d_theta.squaredNorm() + g.dot(pb.d_theta_theta);
@@ -514,12 +519,13 @@ MsmsLocalSolution solve_msms_local_problem(const BeamSurface& a, const BeamSurfa
   MsmsLocalEvaluation local_ev;
   MsmsLocalEvaluation& ev = final_evaluation != nullptr ? *final_evaluation : local_ev;
   int iterations = 0;
-  const bool stale_start = !was_penetrating && beyond(start, 1.0 + options.zeta_tolerance + kOutsideMargin);
+  const bool stale_start =
+      !was_penetrating && beyond(start, 1.0 + options.zeta_tolerance + kOutsideMargin);
   const Vec4 first = wrapped(stale_start ? msms_initial_guess(a.nodes(), b.nodes()) : start);
   Vec4 c = first;
-  const PhaseOutcome outcome = was_penetrating
-                                   ? newton_on_residual(ctx, c, iterations, options.max_iterations, ev)
-                                   : minimize_distance(ctx, c, iterations, ev);
+  const PhaseOutcome outcome =
+      was_penetrating ? newton_on_residual(ctx, c, iterations, options.max_iterations, ev)
+                      : minimize_distance(ctx, c, iterations, ev);
   if (outcome == PhaseOutcome::escaped) {
     classify(ctx, c, ev, outcome, out);
     out.iterations = iterations;

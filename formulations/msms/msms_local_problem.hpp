@@ -115,23 +115,24 @@ struct MsmsLocalSolution {
   int iterations = 0;          ///< Newton iterations of all phases together
   double gap = 0.0;            ///< signed gap s = −g·n_A [m], negative in penetration
   Vec3 normal = Vec3::Zero();  ///< unit, g = s·normal: from B towards A (force direction on A)
-  Vec3 point_a = Vec3::Zero(), point_b = Vec3::Zero();  ///< Γ_A(c_A), Γ_B(c_B) [m]
+  Vec3 point_a = Vec3::Zero(), point_b = Vec3::Zero();    ///< Γ_A(c_A), Γ_B(c_B) [m]
   Vec3 normal_a = Vec3::Zero(), normal_b = Vec3::Zero();  ///< outward unit normals at the points
-  int negative_hessian_eigenvalues = 0;  ///< inertia of D H D: 0 at a separated minimum, ≥ 1 at a saddle
+  int negative_hessian_eigenvalues =
+      0;  ///< inertia of D H D: 0 at a separated minimum, ≥ 1 at a saddle
   /// min |eig(D H D)| / (|g|/ℓ): exact when ≤ 2·near_parallel_tolerance, otherwise the
   /// lower bound 1/‖(D H D)⁻¹‖_F / (|g|/ℓ), within a factor 2 of it (no eigen-solve)
   double near_parallel_measure = 0.0;
-  bool residual_converged = false;      ///< r(c) = 0 to the tolerance at the returned c
-  bool in_contact = false;              ///< the pair acts (header comment, step 3)
+  bool residual_converged = false;  ///< r(c) = 0 to the tolerance at the returned c
+  bool in_contact = false;          ///< the pair acts (header comment, step 3)
 };
 
 /// Values and derivatives of the local problem at one c.
 struct MsmsLocalEvaluation {
   SurfacePoint a, b;
-  Vec3 g;                                  ///< Γ_A − Γ_B [m]
-  Eigen::Matrix<double, 3, 4> jacobian;    ///< G = ∂g/∂c [m]
-  Eigen::Vector4d residual;                ///< r = Gᵀ g [m²]
-  Eigen::Matrix4d hessian;                 ///< H [m²]
+  Vec3 g;                                ///< Γ_A − Γ_B [m]
+  Eigen::Matrix<double, 3, 4> jacobian;  ///< G = ∂g/∂c [m]
+  Eigen::Vector4d residual;              ///< r = Gᵀ g [m²]
+  Eigen::Matrix4d hessian;               ///< H [m²]
 };
 
 /// Section size ℓ of a pair: the largest semi-axis of the two sections [m].

@@ -44,10 +44,10 @@ using MsmsPairMatrix = Eigen::Matrix<double, kMsmsPairDofs, kMsmsPairDofs>;
 struct MsmsPairResult {
   MsmsLocalSolution local;
   bool active = false;
-  double energy = 0.0;                        ///< W [J]
+  double energy = 0.0;                               ///< W [J]
   MsmsPairVector residual = MsmsPairVector::Zero();  ///< ∂W/∂d [N, N m]
   MsmsPairMatrix tangent = MsmsPairMatrix::Zero();   ///< ∂²W/∂d² (only if with_tangent)
-  Vec3 force_on_a = Vec3::Zero();             ///< −ε g [N]
+  Vec3 force_on_a = Vec3::Zero();                    ///< −ε g [N]
   Vec3 moment_on_a_about_axis_point = Vec3::Zero();  ///< (Γ_A − x_A(ζ_A)) × force_on_a [N m]
 };
 

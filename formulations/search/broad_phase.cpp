@@ -38,9 +38,9 @@ struct BroadPhase::Impl {
   bool self_contact = false;
   int node_total = 0;
   std::vector<ElementBounds> elements;
-  std::vector<int> element_ids;       // user data of the FCL objects: the element index
-  std::vector<int> element_nodes;     // every node used by some element, once
-  std::vector<Vec3> node_positions;   // positions at the last update, per node
+  std::vector<int> element_ids;      // user data of the FCL objects: the element index
+  std::vector<int> element_nodes;    // every node used by some element, once
+  std::vector<Vec3> node_positions;  // positions at the last update, per node
   std::vector<std::shared_ptr<fcl::Boxd>> boxes;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
   fcl::DynamicAABBTreeCollisionManagerd manager;
@@ -98,8 +98,9 @@ struct BroadPhase::Impl {
         static_cast<int>(model.nodes.size()) != node_total) {
       throw std::invalid_argument(
           "BroadPhase::update: the model has " + std::to_string(model.elements.size()) +
-          " elements and " + std::to_string(model.nodes.size()) + " nodes, but the broad phase was built for " +
-          std::to_string(elements.size()) + " elements and " + std::to_string(node_total) + " nodes");
+          " elements and " + std::to_string(model.nodes.size()) +
+          " nodes, but the broad phase was built for " + std::to_string(elements.size()) +
+          " elements and " + std::to_string(node_total) + " nodes");
     }
   }
 };
@@ -121,9 +122,8 @@ BroadPhase::BroadPhase(const Model& model, double margin, bool self_contact)
   for (int e = 0; e < element_total; ++e) {
     const Element& element = model.elements[e];
     if (element.beam < 0 || element.beam >= static_cast<int>(model.beams.size())) {
-      throw std::invalid_argument("BroadPhase: element " + std::to_string(e) +
-                                  " refers to beam " + std::to_string(element.beam) +
-                                  ", which does not exist");
+      throw std::invalid_argument("BroadPhase: element " + std::to_string(e) + " refers to beam " +
+                                  std::to_string(element.beam) + ", which does not exist");
     }
     ElementBounds& bounds = impl.elements[e];
     bounds.node_count = node_count(element.type);
@@ -133,8 +133,9 @@ BroadPhase::BroadPhase(const Model& model, double margin, bool self_contact)
     for (int i = 0; i < bounds.node_count; ++i) {
       const int node = element.nodes[i];
       if (node < 0 || node >= impl.node_total) {
-        throw std::invalid_argument("BroadPhase: element " + std::to_string(e) + " refers to node " +
-                                    std::to_string(node) + ", which does not exist");
+        throw std::invalid_argument("BroadPhase: element " + std::to_string(e) +
+                                    " refers to node " + std::to_string(node) +
+                                    ", which does not exist");
       }
       bounds.nodes[i] = node;
       node_used[node] = true;

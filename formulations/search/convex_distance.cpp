@@ -19,18 +19,17 @@ namespace {
 void check_prism(const PrismGeometry& prism, const char* which) {
   if (!(prism.a > 0.0) || !(prism.b > 0.0) || !(prism.n >= 2.0) || !std::isfinite(prism.a) ||
       !std::isfinite(prism.b) || !std::isfinite(prism.n)) {
-    throw std::invalid_argument(std::string("convex prism ") + which +
-                                ": need a > 0, b > 0 [m] and n >= 2, got a = " +
-                                std::to_string(prism.a) + ", b = " + std::to_string(prism.b) +
-                                ", n = " + std::to_string(prism.n));
+    throw std::invalid_argument(
+        std::string("convex prism ") + which +
+        ": need a > 0, b > 0 [m] and n >= 2, got a = " + std::to_string(prism.a) +
+        ", b = " + std::to_string(prism.b) + ", n = " + std::to_string(prism.n));
   }
 }
 
 // libccd support callback: obj is a PrismGeometry.
 void prism_support_for_ccd(const void* obj, const ccd_vec3_t* direction, ccd_vec3_t* support) {
   const auto* prism = static_cast<const PrismGeometry*>(obj);
-  const Vec3 point =
-      prism_support(*prism, Vec3(direction->v[0], direction->v[1], direction->v[2]));
+  const Vec3 point = prism_support(*prism, Vec3(direction->v[0], direction->v[1], direction->v[2]));
   ccdVec3Set(support, point.x(), point.y(), point.z());
 }
 
@@ -46,12 +45,9 @@ Vec3 patch_point(const PrismGeometry& prism, PatchKind kind, double u, double v)
   const Eigen::Vector2d c = superellipse_boundary(prism.a, prism.b, prism.n, v);
   const Vec3 in_plane = prism.rotation.col(0) * c.x() + prism.rotation.col(1) * c.y();
   switch (kind) {
-    case PatchKind::lateral:
-      return prism.start + u * (prism.end - prism.start) + in_plane;
-    case PatchKind::start_cap:
-      return prism.start + u * in_plane;
-    case PatchKind::end_cap:
-      return prism.end + u * in_plane;
+    case PatchKind::lateral: return prism.start + u * (prism.end - prism.start) + in_plane;
+    case PatchKind::start_cap: return prism.start + u * in_plane;
+    case PatchKind::end_cap: return prism.end + u * in_plane;
   }
   return prism.start;
 }
@@ -131,8 +127,8 @@ GlobalGrid global_grid(const PrismGeometry& prism, int samples) {
   const int radial_intervals = std::max(1, static_cast<int>(std::ceil(largest_radius / arc)));
 
   GlobalGrid grid;
-  Window lateral{PatchKind::lateral, 0.0, 1.0, 0.0, 2.0 * std::numbers::pi, axial_intervals + 1,
-                 samples, true};
+  Window lateral{PatchKind::lateral,  0.0,     1.0, 0.0, 2.0 * std::numbers::pi,
+                 axial_intervals + 1, samples, true};
   append_samples(prism, lateral, grid.samples);
   for (const PatchKind cap : {PatchKind::start_cap, PatchKind::end_cap}) {
     Window window{cap, 0.0, 1.0, 0.0, 2.0 * std::numbers::pi, radial_intervals + 1, samples, true};
@@ -246,8 +242,8 @@ Eigen::Vector2d superellipse_support(double a, double b, double n, double dx, do
   const double g2 = b * dy;
   const double largest = std::max(std::abs(g1), std::abs(g2));
   if (!(largest > 0.0)) return Eigen::Vector2d::Zero();
-  const double p = n / (n - 1.0);   // dual exponent
-  const double q = 1.0 / (n - 1.0); // p − 1
+  const double p = n / (n - 1.0);    // dual exponent
+  const double q = 1.0 / (n - 1.0);  // p − 1
   const double r1 = std::abs(g1) / largest;
   const double r2 = std::abs(g2) / largest;
   const double norm_p = std::pow(std::pow(r1, p) + std::pow(r2, p), 1.0 / p);
@@ -306,8 +302,9 @@ SampledDistanceResult dense_sampled_distance(const PrismGeometry& a, const Prism
   check_prism(a, "A");
   check_prism(b, "B");
   if (samples < 4) {
-    throw std::invalid_argument("dense_sampled_distance: need at least 4 samples around the section, got " +
-                                std::to_string(samples));
+    throw std::invalid_argument(
+        "dense_sampled_distance: need at least 4 samples around the section, got " +
+        std::to_string(samples));
   }
   const GlobalGrid grid_a = global_grid(a, samples);
   const GlobalGrid grid_b = global_grid(b, samples);

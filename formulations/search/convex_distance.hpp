@@ -62,10 +62,10 @@ Eigen::Vector2d superellipse_boundary(double a, double b, double n, double theta
 Vec3 prism_support(const PrismGeometry& prism, const Vec3& direction);
 
 struct ConvexDistanceResult {
-  bool ok = false;            ///< GJK (or EPA) converged
-  bool separated = false;     ///< the bodies do not overlap
-  double distance = 0.0;      ///< > 0 separated; −(penetration depth) when overlapping [m]
-  double lower_bound = 0.0;   ///< separated only: certified lower bound of the distance [m]
+  bool ok = false;              ///< GJK (or EPA) converged
+  bool separated = false;       ///< the bodies do not overlap
+  double distance = 0.0;        ///< > 0 separated; −(penetration depth) when overlapping [m]
+  double lower_bound = 0.0;     ///< separated only: certified lower bound of the distance [m]
   Vec3 point_a = Vec3::Zero();  ///< closest (or deepest) point of body A, global
   Vec3 point_b = Vec3::Zero();  ///< closest (or deepest) point of body B, global
 };
@@ -80,7 +80,8 @@ ConvexDistanceResult convex_prism_distance(const PrismGeometry& a, const PrismGe
 struct SampledDistanceResult {
   double distance = 0.0;         ///< after the zoom-in refinements [m]
   double coarse_distance = 0.0;  ///< of the global grid [m]
-  double covering_radius_a = 0.0;  ///< every point of A's surface is this close to a global sample [m]
+  double covering_radius_a =
+      0.0;  ///< every point of A's surface is this close to a global sample [m]
   double covering_radius_b = 0.0;
   Vec3 point_a = Vec3::Zero();
   Vec3 point_b = Vec3::Zero();

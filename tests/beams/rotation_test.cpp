@@ -44,7 +44,8 @@ auto five_point_difference(const F& f, double step) -> decltype(f(0.0)) {
 
 // Angles that cover generic values and both singular ends of one step.
 std::vector<double> test_angles(std::mt19937& rng) {
-  std::vector<double> angles = {0.0, 1e-12, -1e-8, 1e-8, 1e-4, 0.5, -2.0, 3.0, pi - 1e-6, -(pi - 1e-6)};
+  std::vector<double> angles = {0.0, 1e-12, -1e-8, 1e-8,      1e-4,
+                                0.5, -2.0,  3.0,   pi - 1e-6, -(pi - 1e-6)};
   std::uniform_real_distribution<double> uniform(-pi + 1e-3, pi - 1e-3);
   for (int k = 0; k < 40; ++k) angles.push_back(uniform(rng));
   return angles;
@@ -148,7 +149,9 @@ TEST(Rotation, RotatedVectorHessianMatchesFiniteDifferencesAndIsSymmetric) {
     for (int k = 0; k < 3; ++k) {
       const Vec3 e = Vec3::Unit(k);
       difference.col(k) = five_point_difference(
-          [&](double t) -> Vec3 { return rotated_vector_jacobian(alpha + t * e, v).transpose() * w; },
+          [&](double t) -> Vec3 {
+            return rotated_vector_jacobian(alpha + t * e, v).transpose() * w;
+          },
           step);
     }
     const double size = hessian.norm();

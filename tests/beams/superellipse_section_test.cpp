@@ -26,7 +26,8 @@ const std::vector<double> exponents = {2.0, 2.5, 3.0, 10.0, 20.0};
 
 template <class F>
 auto five_point_difference(const F& f, double x, double step) -> decltype(f(x)) {
-  return ((f(x - 2.0 * step) - f(x + 2.0 * step)) + 8.0 * (f(x + step) - f(x - step))) / (12.0 * step);
+  return ((f(x - 2.0 * step) - f(x + 2.0 * step)) + 8.0 * (f(x + step) - f(x - step))) /
+         (12.0 * step);
 }
 
 // Distance of θ from the nearest multiple of π/2.
@@ -66,11 +67,14 @@ TEST(SuperellipseRho, DerivativesMatchFiniteDifferencesAwayFromTheAxes) {
     for (const double theta : generic_angles()) {
       if (distance_to_axis(theta) < 1e-2) continue;
       const ThetaDerivatives r = section.rho(theta);
-      EXPECT_NEAR(r.d1, five_point_difference(value, theta, step), 1e-9 * std::max(1.0, std::abs(r.d1)))
+      EXPECT_NEAR(r.d1, five_point_difference(value, theta, step),
+                  1e-9 * std::max(1.0, std::abs(r.d1)))
           << "n " << n << " theta " << theta;
-      EXPECT_NEAR(r.d2, five_point_difference(d1, theta, step), 1e-9 * std::max(1.0, std::abs(r.d2)))
+      EXPECT_NEAR(r.d2, five_point_difference(d1, theta, step),
+                  1e-9 * std::max(1.0, std::abs(r.d2)))
           << "n " << n << " theta " << theta;
-      EXPECT_NEAR(r.d3, five_point_difference(d2, theta, step), 1e-8 * std::max(1.0, std::abs(r.d3)))
+      EXPECT_NEAR(r.d3, five_point_difference(d2, theta, step),
+                  1e-8 * std::max(1.0, std::abs(r.d3)))
           << "n " << n << " theta " << theta;
     }
   }
@@ -116,11 +120,12 @@ TEST(SuperellipseRho, NearTheAxesTheDerivativesFollowTheLocalExpansion) {
     const SuperellipseSection section(1.0, 1.0, n);
     const double q = (n / 3.0 + 0.5) / n;
     for (int k = -3; k <= 4; ++k) {
-      for (const double offset : {1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6, 1e-4, -1e-4, 1e-3, -1e-3}) {
+      for (const double offset :
+           {1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6, 1e-4, -1e-4, 1e-3, -1e-3}) {
         const double theta = 0.5 * pi * k + offset;
         // sin t from accurately computed trigonometric values (no cancellation).
         const int quadrant = ((k % 4) + 4) % 4;
-        const double sin_t = quadrant == 0 ? std::sin(theta)
+        const double sin_t = quadrant == 0   ? std::sin(theta)
                              : quadrant == 1 ? -std::cos(theta)
                              : quadrant == 2 ? -std::sin(theta)
                                              : std::cos(theta);
@@ -143,8 +148,9 @@ TEST(SuperellipseRho, NearTheAxesTheDerivativesFollowTheLocalExpansion) {
                                 (n + 1.0) / n * power(2.0 * n - 1.0);
         const double omitted2 = 61.0 / 24.0 * power(4.0) + q * (n + 2.0) * (n + 1.0) * power(n) +
                                 (n + 1.0) * (2.0 * n - 1.0) / n * power(2.0 * n - 2.0);
-        const double omitted3 = 61.0 / 6.0 * power(3.0) + q * (n + 2.0) * (n + 1.0) * n * power(n - 1.0) +
-                                (n + 1.0) * (2.0 * n - 1.0) * (2.0 * n - 2.0) / n * power(2.0 * n - 3.0);
+        const double omitted3 =
+            61.0 / 6.0 * power(3.0) + q * (n + 2.0) * (n + 1.0) * n * power(n - 1.0) +
+            (n + 1.0) * (2.0 * n - 1.0) * (2.0 * n - 2.0) / n * power(2.0 * n - 3.0);
         EXPECT_NEAR(r.d1, expected1, 1e-15 + 1e-14 * std::abs(expected1) + 2.0 * omitted1)
             << "n " << n << " theta " << theta;
         EXPECT_NEAR(r.d2, expected2, 1e-15 + 2.0 * omitted2) << "n " << n << " theta " << theta;
@@ -177,7 +183,8 @@ TEST(SuperellipseRho, DerivativesMatchFiniteDifferencesAcrossTheAxes) {
         EXPECT_NEAR(r.d2, five_point_difference(d1, theta, step), 1e-8 + holder_d2)
             << "n " << n << " theta " << theta;
         if (n >= 5.0) {
-          EXPECT_NEAR(r.d3, five_point_difference(d2, theta, step), 1e-7) << "n " << n << " theta " << theta;
+          EXPECT_NEAR(r.d3, five_point_difference(d2, theta, step), 1e-7)
+              << "n " << n << " theta " << theta;
         }
       }
     }
@@ -205,7 +212,8 @@ TEST(SuperellipsePoint, LiesOnTheCurveAndRunsCounterClockwise) {
     const SuperellipseSection section(0.3, 0.12, n);
     for (const double theta : generic_angles()) {
       const SectionPoint p = section.point(theta);
-      const double level = std::pow(std::abs(p.c.x() / 0.3), n) + std::pow(std::abs(p.c.y() / 0.12), n);
+      const double level =
+          std::pow(std::abs(p.c.x() / 0.3), n) + std::pow(std::abs(p.c.y() / 0.12), n);
       EXPECT_NEAR(level, 1.0, 1e-14) << "n " << n << " theta " << theta;
       EXPECT_EQ(p.c.z(), 0.0);
       EXPECT_EQ(p.c1.z(), 0.0);
@@ -233,11 +241,14 @@ TEST(SuperellipsePoint, DerivativesMatchFiniteDifferences) {
     for (const double theta : generic_angles()) {
       if (distance_to_axis(theta) < 1e-2) continue;
       const SectionPoint p = section.point(theta);
-      EXPECT_LT((p.c1 - five_point_difference(c0, theta, step)).norm(), 1e-9 * std::max(a, p.c1.norm()))
+      EXPECT_LT((p.c1 - five_point_difference(c0, theta, step)).norm(),
+                1e-9 * std::max(a, p.c1.norm()))
           << "n " << n << " theta " << theta;
-      EXPECT_LT((p.c2 - five_point_difference(c1, theta, step)).norm(), 1e-9 * std::max(a, p.c2.norm()))
+      EXPECT_LT((p.c2 - five_point_difference(c1, theta, step)).norm(),
+                1e-9 * std::max(a, p.c2.norm()))
           << "n " << n << " theta " << theta;
-      EXPECT_LT((p.c3 - five_point_difference(c2, theta, step)).norm(), 1e-8 * std::max(a, p.c3.norm()))
+      EXPECT_LT((p.c3 - five_point_difference(c2, theta, step)).norm(),
+                1e-8 * std::max(a, p.c3.norm()))
           << "n " << n << " theta " << theta;
     }
   }
@@ -248,8 +259,10 @@ TEST(SuperellipsePoint, EllipseDerivativesAreTheClosedForm) {
   const SuperellipseSection section(0.4, 0.1, 2.0);
   for (const double theta : generic_angles()) {
     const SectionPoint p = section.point(theta);
-    EXPECT_LT((p.c - Eigen::Vector3d(0.4 * std::cos(theta), 0.1 * std::sin(theta), 0.0)).norm(), 1e-15);
-    EXPECT_LT((p.c1 - Eigen::Vector3d(-0.4 * std::sin(theta), 0.1 * std::cos(theta), 0.0)).norm(), 1e-15);
+    EXPECT_LT((p.c - Eigen::Vector3d(0.4 * std::cos(theta), 0.1 * std::sin(theta), 0.0)).norm(),
+              1e-15);
+    EXPECT_LT((p.c1 - Eigen::Vector3d(-0.4 * std::sin(theta), 0.1 * std::cos(theta), 0.0)).norm(),
+              1e-15);
     EXPECT_LT((p.c2 + p.c).norm(), 1e-15);
     EXPECT_LT((p.c3 + p.c1).norm(), 1e-15);
   }
@@ -305,8 +318,10 @@ TEST(SuperellipseConstants, GammaFormsMatchQuadratureOfTheBoundary) {
     }
     const double dtheta = 2.0 * pi / points;
     EXPECT_NEAR(section.area() / (0.5 * a * b * sum_area * dtheta), 1.0, 1e-10) << "n " << n;
-    EXPECT_NEAR(section.inertia_1() / (0.25 * a * b * b * b * sum_i1 * dtheta), 1.0, 1e-10) << "n " << n;
-    EXPECT_NEAR(section.inertia_2() / (0.25 * a * a * a * b * sum_i2 * dtheta), 1.0, 1e-10) << "n " << n;
+    EXPECT_NEAR(section.inertia_1() / (0.25 * a * b * b * b * sum_i1 * dtheta), 1.0, 1e-10)
+        << "n " << n;
+    EXPECT_NEAR(section.inertia_2() / (0.25 * a * a * a * b * sum_i2 * dtheta), 1.0, 1e-10)
+        << "n " << n;
   }
 }
 
@@ -320,12 +335,17 @@ TEST(SuperellipseConstants, LargeExponentApproachesTheRectangle) {
     const SuperellipseSection section(a, b, n);
     const double rectangle_area = 4.0 * a * b;
     EXPECT_LT(section.area(), rectangle_area);
-    EXPECT_NEAR(section.area() / rectangle_area, 1.0 - pi * pi / (6.0 * n * n), 3.0 / (n * n * n)) << "n " << n;
+    EXPECT_NEAR(section.area() / rectangle_area, 1.0 - pi * pi / (6.0 * n * n), 3.0 / (n * n * n))
+        << "n " << n;
     EXPECT_LT(section.inertia_1(), 4.0 * a * b * b * b / 3.0);
     EXPECT_LT(section.inertia_2(), 4.0 * a * a * a * b / 3.0);
     const double inertia_ratio = 1.0 - pi * pi / (2.0 * n * n);
-    EXPECT_NEAR(section.inertia_1() / (4.0 * a * b * b * b / 3.0), inertia_ratio, 20.0 / (n * n * n)) << "n " << n;
-    EXPECT_NEAR(section.inertia_2() / (4.0 * a * a * a * b / 3.0), inertia_ratio, 20.0 / (n * n * n)) << "n " << n;
+    EXPECT_NEAR(section.inertia_1() / (4.0 * a * b * b * b / 3.0), inertia_ratio,
+                20.0 / (n * n * n))
+        << "n " << n;
+    EXPECT_NEAR(section.inertia_2() / (4.0 * a * a * a * b / 3.0), inertia_ratio,
+                20.0 / (n * n * n))
+        << "n " << n;
     EXPECT_GT(section.area(), previous_area);
     previous_area = section.area();
   }
@@ -336,9 +356,9 @@ TEST(SuperellipseConstants, BoundingRadiusIsTheLargestDistanceOfTheBoundary) {
   // section (a = b) it is the diagonal point at 2^(1/2 − 1/n) a.
   EXPECT_NEAR(SuperellipseSection(1.0, 1.0, 4.0).bounding_radius(), std::pow(2.0, 0.25), 1e-15);
   EXPECT_NEAR(SuperellipseSection(1.0, 1.0, 1e6).bounding_radius(), std::sqrt(2.0), 1e-6);
-  const double cases[][3] = {{1.0, 1.0, 2.5}, {0.3, 0.12, 2.0}, {0.3, 0.12, 2.001}, {0.3, 0.12, 2.5},
-                             {0.3, 0.12, 3.0}, {0.12, 0.3, 10.0}, {0.3, 0.12, 20.0}, {1.0, 0.01, 4.0},
-                             {0.3, 0.12, 200.0}};
+  const double cases[][3] = {{1.0, 1.0, 2.5},   {0.3, 0.12, 2.0}, {0.3, 0.12, 2.001},
+                             {0.3, 0.12, 2.5},  {0.3, 0.12, 3.0}, {0.12, 0.3, 10.0},
+                             {0.3, 0.12, 20.0}, {1.0, 0.01, 4.0}, {0.3, 0.12, 200.0}};
   for (const auto& c : cases) {
     const SuperellipseSection section(c[0], c[1], c[2]);
     // Dense sampling, then a finer sweep around the best sample.
@@ -364,7 +384,8 @@ TEST(SuperellipseConstants, BoundingRadiusIsTheLargestDistanceOfTheBoundary) {
 }
 
 TEST(SuperellipseTorsion, NumericSolveReproducesTheEllipse) {
-  for (const auto& [a, b] : std::vector<std::pair<double, double>>{{1.0, 1.0}, {0.3, 0.12}, {0.05, 0.2}, {1.0, 0.1}}) {
+  for (const auto& [a, b] :
+       std::vector<std::pair<double, double>>{{1.0, 1.0}, {0.3, 0.12}, {0.05, 0.2}, {1.0, 0.1}}) {
     const double exact = pi * std::pow(a * b, 3) / (a * a + b * b);
     const double numeric = superellipse_torsion_constant_numeric(a, b, 2.0);
     // Required: 0.5 %. Measured: 1.45e-6 for every aspect ratio (the ellipse is
@@ -386,7 +407,8 @@ TEST(SuperellipseTorsion, NumericSolveIsSymmetricInTheAxesAndScalesWithTheFourth
 TEST(SuperellipseTorsion, IncreasesWithTheExponentTowardTheRectangle) {
   // The sections are nested (larger n contains smaller n), and torsional rigidity
   // grows with the domain, so J(n) increases to the rectangle value.
-  for (const auto& [a, b] : std::vector<std::pair<double, double>>{{1.0, 1.0}, {2.0, 1.0}, {0.1, 0.3}}) {
+  for (const auto& [a, b] :
+       std::vector<std::pair<double, double>>{{1.0, 1.0}, {2.0, 1.0}, {0.1, 0.3}}) {
     const double rectangle = rectangle_torsion_constant(a, b);
     double previous = pi * std::pow(a * b, 3) / (a * a + b * b);
     double gap_20 = 0.0;
@@ -403,14 +425,16 @@ TEST(SuperellipseTorsion, IncreasesWithTheExponentTowardTheRectangle) {
     EXPECT_LT(gap_20, 1.2e-3) << "a " << a << " b " << b;
     EXPECT_LT(gap_50, 8e-5) << "a " << a << " b " << b;
   }
-  EXPECT_EQ(SuperellipseSection(0.3, 0.1, 4.0).torsion_constant(), superellipse_torsion_constant_numeric(0.3, 0.1, 4.0));
+  EXPECT_EQ(SuperellipseSection(0.3, 0.1, 4.0).torsion_constant(),
+            superellipse_torsion_constant_numeric(0.3, 0.1, 4.0));
 }
 
 TEST(SuperellipseTorsion, RectangleSeriesKnownValues) {
   // Square of side 2a: J = 0.1406 (2a)⁴ (Timoshenko & Goodier, k1 = 0.141).
   EXPECT_NEAR(rectangle_torsion_constant(1.0, 1.0) / 16.0, 0.140577, 1e-6);
   // Very thin strip: J → (2a)(2b)³/3 (1 − 0.630 b/a).
-  EXPECT_NEAR(rectangle_torsion_constant(100.0, 1.0) / (200.0 * 8.0 / 3.0), 1.0 - 0.6302492 * 0.01, 1e-8);
+  EXPECT_NEAR(rectangle_torsion_constant(100.0, 1.0) / (200.0 * 8.0 / 3.0), 1.0 - 0.6302492 * 0.01,
+              1e-8);
 }
 
 TEST(SuperellipseSection, InvalidArgumentsThrowWithTheParameterName) {
@@ -428,12 +452,20 @@ TEST(SuperellipseSection, InvalidArgumentsThrowWithTheParameterName) {
     double a, b, n, k;
     const char* name;
   };
-  const std::vector<Case> cases = {
-      {0.0, 1.0, 2.0, 1.0, "a"},  {-1.0, 1.0, 2.0, 1.0, "a"}, {nan, 1.0, 2.0, 1.0, "a"},
-      {inf, 1.0, 2.0, 1.0, "a"},  {1.0, 0.0, 2.0, 1.0, "b"},  {1.0, -2.0, 2.0, 1.0, "b"},
-      {1.0, nan, 2.0, 1.0, "b"},  {1.0, 1.0, 1.99, 1.0, "n"}, {1.0, 1.0, 1.0, 1.0, "n"},
-      {1.0, 1.0, nan, 1.0, "n"},  {1.0, 1.0, inf, 1.0, "n"},  {1.0, 1.0, 2.0, 0.0, "shear_factor"},
-      {1.0, 1.0, 2.0, -1.0, "shear_factor"},                  {1.0, 1.0, 2.0, nan, "shear_factor"}};
+  const std::vector<Case> cases = {{0.0, 1.0, 2.0, 1.0, "a"},
+                                   {-1.0, 1.0, 2.0, 1.0, "a"},
+                                   {nan, 1.0, 2.0, 1.0, "a"},
+                                   {inf, 1.0, 2.0, 1.0, "a"},
+                                   {1.0, 0.0, 2.0, 1.0, "b"},
+                                   {1.0, -2.0, 2.0, 1.0, "b"},
+                                   {1.0, nan, 2.0, 1.0, "b"},
+                                   {1.0, 1.0, 1.99, 1.0, "n"},
+                                   {1.0, 1.0, 1.0, 1.0, "n"},
+                                   {1.0, 1.0, nan, 1.0, "n"},
+                                   {1.0, 1.0, inf, 1.0, "n"},
+                                   {1.0, 1.0, 2.0, 0.0, "shear_factor"},
+                                   {1.0, 1.0, 2.0, -1.0, "shear_factor"},
+                                   {1.0, 1.0, 2.0, nan, "shear_factor"}};
   for (const Case& c : cases) {
     const std::string message = message_of([&] { SuperellipseSection(c.a, c.b, c.n, c.k); });
     EXPECT_NE(message.find(std::string("parameter ") + c.name + " "), std::string::npos)

@@ -73,7 +73,6 @@ Scene make_scene(int vtk_every = 2) {
   return scene;
 }
 
-
 ContactReport make_contact(int element_a, double gap, LocalStatus status) {
   ContactReport contact;
   contact.beam_a = 0;

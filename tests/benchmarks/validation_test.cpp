@@ -18,9 +18,9 @@ namespace {
 
 // The scene with its (single) beam meshed by `elements` elements.
 Scene with_elements(const std::string& file, int elements) {
-  const std::string text = std::regex_replace(read_text(scene_path("validation/" + file)),
-                                              std::regex("elements = [0-9]+"),
-                                              "elements = " + std::to_string(elements));
+  const std::string text =
+      std::regex_replace(read_text(scene_path("validation/" + file)),
+                         std::regex("elements = [0-9]+"), "elements = " + std::to_string(elements));
   return parse_scene(text, file);
 }
 
@@ -96,8 +96,9 @@ TEST(ValidationTest, TipLoadQuadraticMeshConvergence) {
 }
 
 double roll_up_gap(const std::string& file, int elements, bool linear) {
-  std::string text = std::regex_replace(read_text(scene_path("validation/" + file)), std::regex("elements = [0-9]+"),
-                                        "elements = " + std::to_string(elements));
+  std::string text =
+      std::regex_replace(read_text(scene_path("validation/" + file)),
+                         std::regex("elements = [0-9]+"), "elements = " + std::to_string(elements));
   if (linear) text = std::regex_replace(text, std::regex("\"quadratic\""), "\"linear\"");
   const Scene scene = parse_scene(text, file);
   Solved solved = solve(scene);

@@ -23,9 +23,8 @@ struct SectionCase {
 
 const std::vector<SectionCase>& section_cases() {
   static const std::vector<SectionCase> cases = {
-      {0.2, 0.1, 2.0}, {0.2, 0.1, 2.5}, {0.2, 0.1, 3.0}, {0.2, 0.1, 6.0},
-      {0.05, 0.08, 2.0}, {0.05, 0.08, 2.5}, {0.05, 0.08, 3.0}, {0.05, 0.08, 6.0},
-      {0.1, 0.1, 3.0}};
+      {0.2, 0.1, 2.0},   {0.2, 0.1, 2.5},   {0.2, 0.1, 3.0},   {0.2, 0.1, 6.0}, {0.05, 0.08, 2.0},
+      {0.05, 0.08, 2.5}, {0.05, 0.08, 3.0}, {0.05, 0.08, 6.0}, {0.1, 0.1, 3.0}};
   return cases;
 }
 
@@ -121,10 +120,14 @@ TEST_F(BeamSurfaceTest, ConvectiveDerivativesMatchFiniteDifferences) {
       const SurfacePoint tm = surface.evaluate(zeta, theta - h);
       const double scale = section->a() + section->b();
       EXPECT_LT(relative_error(p.d_zeta, (zp.position - zm.position) / (2 * h), scale), kTolerance);
-      EXPECT_LT(relative_error(p.d_theta, (tp.position - tm.position) / (2 * h), scale), kTolerance);
-      EXPECT_LT(relative_error(p.d_zeta_theta, (tp.d_zeta - tm.d_zeta) / (2 * h), scale), kTolerance);
-      EXPECT_LT(relative_error(p.d_zeta_theta, (zp.d_theta - zm.d_theta) / (2 * h), scale), kTolerance);
-      EXPECT_LT(relative_error(p.d_theta_theta, (tp.d_theta - tm.d_theta) / (2 * h), scale), kTolerance);
+      EXPECT_LT(relative_error(p.d_theta, (tp.position - tm.position) / (2 * h), scale),
+                kTolerance);
+      EXPECT_LT(relative_error(p.d_zeta_theta, (tp.d_zeta - tm.d_zeta) / (2 * h), scale),
+                kTolerance);
+      EXPECT_LT(relative_error(p.d_zeta_theta, (zp.d_theta - zm.d_theta) / (2 * h), scale),
+                kTolerance);
+      EXPECT_LT(relative_error(p.d_theta_theta, (tp.d_theta - tm.d_theta) / (2 * h), scale),
+                kTolerance);
       EXPECT_LT(((zp.d_zeta - zm.d_zeta) / (2 * h)).norm(), 1e-8);  // Γ,ζζ = 0
     }
   }
@@ -179,15 +182,18 @@ TEST_F(BeamSurfaceTest, ContractedDofHessianMatchesFiniteDifferences) {
       // The α_i α_i blocks are the only non-zero ones and equal contracted_rotation_hessian.
       Matrix12 blocks = Matrix12::Zero();
       for (int node = 0; node < 2; ++node) {
-        blocks.block<3, 3>(6 * node + 3, 6 * node + 3) = surface.contracted_rotation_hessian(point, w, node);
+        blocks.block<3, 3>(6 * node + 3, 6 * node + 3) =
+            surface.contracted_rotation_hessian(point, w, node);
       }
       EXPECT_EQ((analytic - blocks).cwiseAbs().maxCoeff(), 0.0);
       Matrix12 fd;
       for (int k = 0; k < 12; ++k) {
         const BeamSurface plus(perturbed(nodes, k, h));
         const BeamSurface minus(perturbed(nodes, k, -h));
-        const Eigen::Matrix<double, 1, 12> gp = w.transpose() * plus.dof_jacobian(plus.evaluate(zeta, theta));
-        const Eigen::Matrix<double, 1, 12> gm = w.transpose() * minus.dof_jacobian(minus.evaluate(zeta, theta));
+        const Eigen::Matrix<double, 1, 12> gp =
+            w.transpose() * plus.dof_jacobian(plus.evaluate(zeta, theta));
+        const Eigen::Matrix<double, 1, 12> gm =
+            w.transpose() * minus.dof_jacobian(minus.evaluate(zeta, theta));
         fd.col(k) = ((gp - gm) / (2 * h)).transpose();
       }
       EXPECT_LT(relative_error(analytic, fd, 0.1), kTolerance);
@@ -206,21 +212,27 @@ TEST_F(BeamSurfaceTest, ContractedMixedHessianMatchesFiniteDifferences) {
       const double zeta = zeta_dist(rng);
       const double theta = theta_dist(rng);
       const Vec3 w = random_vector(rng, 1.0);
-      const Matrix2x12 analytic = surface.contracted_mixed_hessian(surface.evaluate(zeta, theta), w);
+      const Matrix2x12 analytic =
+          surface.contracted_mixed_hessian(surface.evaluate(zeta, theta), w);
       Matrix2x12 fd;
       fd.row(0) = w.transpose() *
                   (surface.dof_jacobian(surface.evaluate(zeta + h, theta)) -
-                   surface.dof_jacobian(surface.evaluate(zeta - h, theta))) / (2 * h);
+                   surface.dof_jacobian(surface.evaluate(zeta - h, theta))) /
+                  (2 * h);
       fd.row(1) = w.transpose() *
                   (surface.dof_jacobian(surface.evaluate(zeta, theta + h)) -
-                   surface.dof_jacobian(surface.evaluate(zeta, theta - h))) / (2 * h);
+                   surface.dof_jacobian(surface.evaluate(zeta, theta - h))) /
+                  (2 * h);
       EXPECT_LT(relative_error(analytic, fd, 0.1), kTolerance);
       // Cross-check row 1 against ∂/∂d of w·Γ,θ (the other order of differentiation).
       const ElementSurfaceNodes& nodes = surface.nodes();
       for (int k = 0; k < 12; ++k) {
-        const double plus = w.dot(BeamSurface(perturbed(nodes, k, h)).evaluate(zeta, theta).d_theta);
-        const double minus = w.dot(BeamSurface(perturbed(nodes, k, -h)).evaluate(zeta, theta).d_theta);
-        EXPECT_NEAR(analytic(1, k), (plus - minus) / (2 * h), kTolerance * std::max(1.0, max_abs(analytic)));
+        const double plus =
+            w.dot(BeamSurface(perturbed(nodes, k, h)).evaluate(zeta, theta).d_theta);
+        const double minus =
+            w.dot(BeamSurface(perturbed(nodes, k, -h)).evaluate(zeta, theta).d_theta);
+        EXPECT_NEAR(analytic(1, k), (plus - minus) / (2 * h),
+                    kTolerance * std::max(1.0, max_abs(analytic)));
       }
     }
   }
@@ -264,7 +276,8 @@ TEST(BeamSurfaceExactTest, UndeformedEllipticBeamHasAnalyticPointAndNormal) {
   const double theta = 0.7;
   const SurfacePoint p = surface.evaluate(0.25, theta);
   // Ellipse x_l = a cos θ, y_l = b sin θ (ρ = 1 for n = 2) → global (y_l, 0.25, x_l).
-  EXPECT_NEAR((p.position - Vec3(0.1 * std::sin(theta), 0.25, 0.2 * std::cos(theta))).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((p.position - Vec3(0.1 * std::sin(theta), 0.25, 0.2 * std::cos(theta))).norm(), 0.0,
+              1e-15);
   // Outward normal of the ellipse ∝ (x_l/a², y_l/b²).
   const Vec3 expected = Vec3(std::sin(theta) / 0.1, 0.0, std::cos(theta) / 0.2).normalized();
   EXPECT_NEAR((BeamSurface::outward_normal(p) - expected).norm(), 0.0, 1e-14);

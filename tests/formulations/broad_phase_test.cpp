@@ -16,7 +16,6 @@
 namespace bc {
 namespace {
 
-
 void displace_beam(const Model& model, int beam, const Vec3& displacement, ModelState& state) {
   for (const int node : model.beams[beam].nodes) {
     state.increment.segment<3>(kDofsPerNode * node) += displacement;
@@ -204,12 +203,14 @@ TEST(BroadPhase, RandomCloudMatchesBruteForceBoxOverlap) {
   Model model;
   model.materials.push_back(Material{"steel", 2.0e11, 0.3});
   for (int s = 0; s < 3; ++s) {
-    model.sections.push_back(NamedSection{"s", SuperellipseSection(0.05 + 0.05 * s, 0.04, 2.0 + s)});
+    model.sections.push_back(
+        NamedSection{"s", SuperellipseSection(0.05 + 0.05 * s, 0.04, 2.0 + s)});
   }
   for (int beam = 0; beam < 12; ++beam) {
     const Vec3 start(coordinate(generator), coordinate(generator), coordinate(generator));
     const Vec3 end = start + Vec3(offset(generator), offset(generator), offset(generator)) * 4.0;
-    add_straight_beam(model, "b", start, end, 10, ElementType::linear, beam % 3, 0, Vec3(1.0, 2.0, 3.0));
+    add_straight_beam(model, "b", start, end, 10, ElementType::linear, beam % 3, 0,
+                      Vec3(1.0, 2.0, 3.0));
   }
   ModelState state = initial_state(model);
   std::uniform_real_distribution<double> jiggle(-0.05, 0.05);
@@ -223,7 +224,8 @@ TEST(BroadPhase, RandomCloudMatchesBruteForceBoxOverlap) {
   std::vector<Eigen::AlignedBox3d> boxes(count);
   for (int e = 0; e < count; ++e) {
     const Element& element = model.elements[e];
-    for (int i = 0; i < node_count(element.type); ++i) boxes[e].extend(state.position(element.nodes[i]));
+    for (int i = 0; i < node_count(element.type); ++i)
+      boxes[e].extend(state.position(element.nodes[i]));
     const double grow = model.section_of(element).bounding_radius() + 0.5 * margin;
     boxes[e].min().array() -= grow;
     boxes[e].max().array() += grow;

@@ -56,7 +56,8 @@ TEST(SuperellipseSupport, IsOnTheBoundaryAndMaximizesOverDenseSamples) {
       EXPECT_NEAR(std::pow(std::abs(s.x() / a), n) + std::pow(std::abs(s.y() / b), n), 1.0, 1e-12);
       double best_sampled = -1.0;
       for (int k = 0; k < 20000; ++k) {
-        const Eigen::Vector2d c = superellipse_boundary(a, b, n, 2.0 * std::numbers::pi * k / 20000);
+        const Eigen::Vector2d c =
+            superellipse_boundary(a, b, n, 2.0 * std::numbers::pi * k / 20000);
         best_sampled = std::max(best_sampled, c.dot(d));
       }
       EXPECT_GE(s.dot(d), best_sampled - 1e-14) << "n = " << n;
@@ -64,13 +65,16 @@ TEST(SuperellipseSupport, IsOnTheBoundaryAndMaximizesOverDenseSamples) {
     }
   }
   // Along the axes the support is the vertex; a zero direction gives the centre.
-  EXPECT_NEAR((superellipse_support(0.2, 0.1, 4.0, 1.0, 0.0) - Eigen::Vector2d(0.2, 0.0)).norm(), 0.0, 1e-15);
-  EXPECT_NEAR((superellipse_support(0.2, 0.1, 4.0, 0.0, -2.0) - Eigen::Vector2d(0.0, -0.1)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((superellipse_support(0.2, 0.1, 4.0, 1.0, 0.0) - Eigen::Vector2d(0.2, 0.0)).norm(),
+              0.0, 1e-15);
+  EXPECT_NEAR((superellipse_support(0.2, 0.1, 4.0, 0.0, -2.0) - Eigen::Vector2d(0.0, -0.1)).norm(),
+              0.0, 1e-15);
   EXPECT_EQ(superellipse_support(0.2, 0.1, 4.0, 0.0, 0.0), Eigen::Vector2d::Zero());
 }
 
 TEST(PrismSupport, MaximizesOverSampledSurfacePoints) {
-  const PrismGeometry body = prism(Vec3(0.1, -0.2, 0.3), Vec3(0.7, 0.4, 0.1), Vec3(0.3, 1.0, 0.2), 0.2, 0.1, 3.0);
+  const PrismGeometry body =
+      prism(Vec3(0.1, -0.2, 0.3), Vec3(0.7, 0.4, 0.1), Vec3(0.3, 1.0, 0.2), 0.2, 0.1, 3.0);
   std::mt19937 generator(11);
   std::normal_distribution<double> gaussian;
   for (int trial = 0; trial < 50; ++trial) {
@@ -79,9 +83,10 @@ TEST(PrismSupport, MaximizesOverSampledSurfacePoints) {
     double best_sampled = -1e300;
     for (int i = 0; i <= 10; ++i) {
       for (int k = 0; k < 2000; ++k) {
-        const Eigen::Vector2d c = superellipse_boundary(body.a, body.b, body.n, 2.0 * std::numbers::pi * k / 2000);
-        const Vec3 p = body.start + 0.1 * i * (body.end - body.start) + body.rotation.col(0) * c.x() +
-                       body.rotation.col(1) * c.y();
+        const Eigen::Vector2d c =
+            superellipse_boundary(body.a, body.b, body.n, 2.0 * std::numbers::pi * k / 2000);
+        const Vec3 p = body.start + 0.1 * i * (body.end - body.start) +
+                       body.rotation.col(0) * c.x() + body.rotation.col(1) * c.y();
         best_sampled = std::max(best_sampled, d.dot(p));
       }
     }
@@ -94,8 +99,10 @@ TEST(ConvexPrismDistance, CircularPrismsCrossingAtRightAngles) {
   // Axes along x (z = 0) and y (z = h): centre-line distance h, gap h − 2R.
   const double radius = 0.1;
   for (const double h : {0.35, 0.2001, 1.7}) {
-    const PrismGeometry a = prism(Vec3(-1.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3::UnitZ(), radius, radius, 2.0);
-    const PrismGeometry b = prism(Vec3(0.2, -1.0, h), Vec3(0.2, 1.0, h), Vec3::UnitZ(), radius, radius, 2.0);
+    const PrismGeometry a =
+        prism(Vec3(-1.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3::UnitZ(), radius, radius, 2.0);
+    const PrismGeometry b =
+        prism(Vec3(0.2, -1.0, h), Vec3(0.2, 1.0, h), Vec3::UnitZ(), radius, radius, 2.0);
     const ConvexDistanceResult result = convex_prism_distance(a, b);
     ASSERT_TRUE(result.ok);
     EXPECT_TRUE(result.separated);
@@ -115,8 +122,10 @@ TEST(ConvexPrismDistance, CircularPrismsCrossingAtRightAngles) {
 
 TEST(ConvexPrismDistance, EllipticalPrismsOfThePaperCrossing) {
   // Scenes.md cases 1–4: a = 0.2, b = 0.1 vertical, axes 0.3 apart: gap 0.1.
-  const PrismGeometry ac = prism(Vec3(2.4, 2.5, 0.0), Vec3(2.6, 2.5, 0.0), Vec3::UnitZ(), 0.2, 0.1, 2.0);
-  const PrismGeometry bd = prism(Vec3(2.5, 2.4, 0.3), Vec3(2.5, 2.6, 0.3), Vec3::UnitZ(), 0.2, 0.1, 2.0);
+  const PrismGeometry ac =
+      prism(Vec3(2.4, 2.5, 0.0), Vec3(2.6, 2.5, 0.0), Vec3::UnitZ(), 0.2, 0.1, 2.0);
+  const PrismGeometry bd =
+      prism(Vec3(2.5, 2.4, 0.3), Vec3(2.5, 2.6, 0.3), Vec3::UnitZ(), 0.2, 0.1, 2.0);
   const ConvexDistanceResult result = convex_prism_distance(ac, bd);
   ASSERT_TRUE(result.ok);
   EXPECT_NEAR(result.distance, 0.1, 1e-9);
@@ -127,8 +136,10 @@ TEST(ConvexPrismDistance, EllipticalPrismsOfThePaperCrossing) {
 
 TEST(ConvexPrismDistance, ParallelAndEndToEndPrisms) {
   // Side by side along x, a horizontal (across the gap): 0.5 − 2·0.2 = 0.1.
-  const PrismGeometry a = prism(Vec3(0.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3::UnitZ(), 0.2, 0.1, 2.0);
-  const PrismGeometry b = prism(Vec3(0.5, 0.5, 0.0), Vec3(1.5, 0.5, 0.0), Vec3::UnitZ(), 0.2, 0.1, 2.0);
+  const PrismGeometry a =
+      prism(Vec3(0.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3::UnitZ(), 0.2, 0.1, 2.0);
+  const PrismGeometry b =
+      prism(Vec3(0.5, 0.5, 0.0), Vec3(1.5, 0.5, 0.0), Vec3::UnitZ(), 0.2, 0.1, 2.0);
   const ConvexDistanceResult side = convex_prism_distance(a, b);
   ASSERT_TRUE(side.ok);
   EXPECT_NEAR(side.distance, 0.1, 1e-9);
@@ -136,8 +147,10 @@ TEST(ConvexPrismDistance, ParallelAndEndToEndPrisms) {
   EXPECT_GE(side.point_a.x(), 0.5 - 1e-9);  // anywhere on the overlap of the two lines
   EXPECT_LE(side.point_a.x(), 1.0 + 1e-9);
   // Stacked, n = 6 flattened faces (b vertical): 0.35 − 2·0.1 = 0.15.
-  const PrismGeometry low = prism(Vec3(0.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3::UnitZ(), 0.2, 0.1, 6.0);
-  const PrismGeometry high = prism(Vec3(0.3, 0.0, 0.35), Vec3(1.3, 0.0, 0.35), Vec3::UnitZ(), 0.2, 0.1, 6.0);
+  const PrismGeometry low =
+      prism(Vec3(0.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3::UnitZ(), 0.2, 0.1, 6.0);
+  const PrismGeometry high =
+      prism(Vec3(0.3, 0.0, 0.35), Vec3(1.3, 0.0, 0.35), Vec3::UnitZ(), 0.2, 0.1, 6.0);
   const ConvexDistanceResult stacked = convex_prism_distance(low, high);
   ASSERT_TRUE(stacked.ok);
   EXPECT_NEAR(stacked.distance, 0.15, 1e-9);
@@ -152,7 +165,8 @@ TEST(ConvexPrismDistance, ParallelAndEndToEndPrisms) {
   EXPECT_NEAR(offset.distance, 0.15 + 2.0 * drop, 1e-10);
   EXPECT_LT(offset.distance - offset.lower_bound, 1e-9);
   // End to end on the same axis: the flat caps are 0.2 apart.
-  const PrismGeometry next = prism(Vec3(1.2, 0.0, 0.0), Vec3(2.0, 0.0, 0.0), Vec3::UnitZ(), 0.2, 0.1, 2.0);
+  const PrismGeometry next =
+      prism(Vec3(1.2, 0.0, 0.0), Vec3(2.0, 0.0, 0.0), Vec3::UnitZ(), 0.2, 0.1, 2.0);
   const ConvexDistanceResult caps = convex_prism_distance(a, next);
   ASSERT_TRUE(caps.ok);
   EXPECT_NEAR(caps.distance, 0.2, 1e-9);
@@ -165,8 +179,8 @@ TEST(ConvexPrismDistance, RotatedSuperellipsePrismsAgreeWithDenseSampling) {
   const Vec3 axis_b = Vec3(std::cos(std::numbers::pi / 3.0), std::sin(std::numbers::pi / 3.0), 0.1);
   const std::array<std::pair<PrismGeometry, PrismGeometry>, 2> cases{{
       {prism(Vec3(-0.4, 0.0, 0.0), Vec3(0.4, 0.05, 0.0), Vec3(0.0, 0.5, 1.0), 0.2, 0.1, 4.0),
-       prism(Vec3(0.0, 0.0, 0.42) - 0.4 * axis_b, Vec3(0.0, 0.0, 0.42) + 0.4 * axis_b, Vec3(0.3, -0.2, 1.0),
-             0.15, 0.08, 4.0)},
+       prism(Vec3(0.0, 0.0, 0.42) - 0.4 * axis_b, Vec3(0.0, 0.0, 0.42) + 0.4 * axis_b,
+             Vec3(0.3, -0.2, 1.0), 0.15, 0.08, 4.0)},
       {prism(Vec3(-0.3, 0.1, 0.0), Vec3(0.3, -0.1, 0.05), Vec3(1.0, 1.0, 1.0), 0.12, 0.1, 4.0),
        prism(Vec3(0.1, -0.3, 0.35), Vec3(-0.1, 0.3, 0.3), Vec3(-1.0, 0.2, 0.4), 0.1, 0.05, 4.0)},
   }};
@@ -193,8 +207,10 @@ TEST(ConvexPrismDistance, PenetrationDepthOfCrossingPrismsByEpa) {
   // Centre lines 0.15 apart along z, vertical semi-axis b = 0.1: depth 0.05 along z,
   // for circles (R = 0.1) and for n = 4 sections with a = 0.2 horizontal.
   for (const auto& [a_axis, n] : {std::pair{0.1, 2.0}, std::pair{0.2, 4.0}}) {
-    const PrismGeometry a = prism(Vec3(-1.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3::UnitZ(), a_axis, 0.1, n);
-    const PrismGeometry b = prism(Vec3(0.0, -1.0, 0.15), Vec3(0.0, 1.0, 0.15), Vec3::UnitZ(), a_axis, 0.1, n);
+    const PrismGeometry a =
+        prism(Vec3(-1.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3::UnitZ(), a_axis, 0.1, n);
+    const PrismGeometry b =
+        prism(Vec3(0.0, -1.0, 0.15), Vec3(0.0, 1.0, 0.15), Vec3::UnitZ(), a_axis, 0.1, n);
     const ConvexDistanceResult result = convex_prism_distance(a, b);
     ASSERT_TRUE(result.ok);
     EXPECT_FALSE(result.separated);

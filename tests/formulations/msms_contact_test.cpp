@@ -64,7 +64,9 @@ ContactRun solve_with_contact(const Scene& scene, const ContactSettings& setting
   return run;
 }
 
-ContactRun solve_with_contact(const Scene& scene) { return solve_with_contact(scene, scene.contact); }
+ContactRun solve_with_contact(const Scene& scene) {
+  return solve_with_contact(scene, scene.contact);
+}
 
 Vec3 total_force_on_a(const std::vector<ContactReport>& reports) {
   Vec3 force = Vec3::Zero();
@@ -101,13 +103,13 @@ long status_count(const ContactStatistics& statistics, LocalStatus status) {
 // distances along the axes from each clamp to the crossing.
 
 struct CrossingGeometry {
-  double length_a = 0.0, length_b = 0.0;  // clamp → crossing [m]
-  double overlap = 0.0;                   // δ₀ [m]
-  double compliance_a = 0.0, compliance_b = 0.0;  // [m/N]
+  double length_a = 0.0, length_b = 0.0;                        // clamp → crossing [m]
+  double overlap = 0.0;                                         // δ₀ [m]
+  double compliance_a = 0.0, compliance_b = 0.0;                // [m/N]
   double bending_stiffness_a = 0.0, bending_stiffness_b = 0.0;  // E I₁ [N m²]
-  double top_of_a = 0.0, top_of_b = 0.0;  // vertical semi-axes b [m]
-  double across_a = 0.0, across_b = 0.0;  // horizontal semi-axes a [m]
-  Vec3 clamp_a = Vec3::Zero(), clamp_b = Vec3::Zero();  // reference positions
+  double top_of_a = 0.0, top_of_b = 0.0;                        // vertical semi-axes b [m]
+  double across_a = 0.0, across_b = 0.0;                        // horizontal semi-axes a [m]
+  Vec3 clamp_a = Vec3::Zero(), clamp_b = Vec3::Zero();          // reference positions
 };
 
 // Timoshenko compliance of a cantilever at distance L from the clamp for a
@@ -247,10 +249,12 @@ double check_crossing(const std::string& file, double penalty) {
   EXPECT_LT((reaction_b.force - report.force_on_a).norm(), 1e-6 * force);
   const Vec3 clamp_a_position = run.state.position(clamp_a);
   const Vec3 clamp_b_position = run.state.position(clamp_b);
-  EXPECT_LT((reaction_a.moment + (report.point_a - clamp_a_position).cross(report.force_on_a)).norm(),
-            1e-6 * force * g.length_a);
-  EXPECT_LT((reaction_b.moment - (report.point_b - clamp_b_position).cross(report.force_on_a)).norm(),
-            1e-6 * force * g.length_b);
+  EXPECT_LT(
+      (reaction_a.moment + (report.point_a - clamp_a_position).cross(report.force_on_a)).norm(),
+      1e-6 * force * g.length_a);
+  EXPECT_LT(
+      (reaction_b.moment - (report.point_b - clamp_b_position).cross(report.force_on_a)).norm(),
+      1e-6 * force * g.length_b);
   return force;
 }
 
@@ -300,8 +304,10 @@ Scene sliding_scene_at_60_degrees() {
   const std::string file = scene_path("stress/sliding_across_elements.toml");
   std::string text = read_text(file);
   // B along (cos 60°, sin 60°, 0) through (0.6, 0, 0.042), 0.5 m long.
-  text = replace_once(text, "start = [0.6, -0.25, 0.042]", "start = [0.475, -0.21650635094610965, 0.042]");
-  text = replace_once(text, "end = [0.6, 0.25, 0.042]", "end = [0.725, 0.21650635094610965, 0.042]");
+  text = replace_once(text, "start = [0.6, -0.25, 0.042]",
+                      "start = [0.475, -0.21650635094610965, 0.042]");
+  text =
+      replace_once(text, "end = [0.6, 0.25, 0.042]", "end = [0.725, 0.21650635094610965, 0.042]");
   // Dragged by 0.35 sin 60° along (sin 60°, −cos 60°, 0), the in-plane normal of B:
   // the crossing moves by 0.35 along A and by 0.35 cos 60° = 0.175 along B.
   for (int end = 0; end < 2; ++end) {
@@ -312,10 +318,10 @@ Scene sliding_scene_at_60_degrees() {
 }
 
 struct SlidingMeasurements {
-  int first_contact_substep = -1;  // index into run.substeps
-  int wrong_count_substeps = 0;    // sub-steps after first contact with ≠ 1 contact
-  std::string wrong_counts;        // time: count (elements) for each of them
-  double largest_relative_jump = 0.0;  // of |total force| between drag sub-steps
+  int first_contact_substep = -1;        // index into run.substeps
+  int wrong_count_substeps = 0;          // sub-steps after first contact with ≠ 1 contact
+  std::string wrong_counts;              // time: count (elements) for each of them
+  double largest_relative_jump = 0.0;    // of |total force| between drag sub-steps
   std::set<int> elements_a, elements_b;  // visited by the contact point
 };
 
@@ -331,8 +337,8 @@ SlidingMeasurements measure_sliding(const ContactRun& run) {
       std::ostringstream line;
       line << "\n  t = " << snapshot.record.time << ": " << snapshot.reports.size() << " contacts";
       for (const ContactReport& r : snapshot.reports) {
-        line << " [A element " << r.element_a << " zeta " << r.zeta_a << ", B element " << r.element_b
-             << " zeta " << r.zeta_b << ", |F| " << r.force_on_a.norm() << "]";
+        line << " [A element " << r.element_a << " zeta " << r.zeta_a << ", B element "
+             << r.element_b << " zeta " << r.zeta_b << ", |F| " << r.force_on_a.norm() << "]";
       }
       m.wrong_counts += line.str();
     }
@@ -361,7 +367,8 @@ void check_sliding(const Scene& scene, const std::set<int>& expected_elements_b)
   const SlidingMeasurements m = measure_sliding(run);
   // Contact starts at t = 2/3 of the press: sub-step 4 of 5 (index 3).
   EXPECT_EQ(m.first_contact_substep, 3);
-  EXPECT_EQ(m.wrong_count_substeps, 0) << "sub-steps without exactly one contact:" << m.wrong_counts;
+  EXPECT_EQ(m.wrong_count_substeps, 0)
+      << "sub-steps without exactly one contact:" << m.wrong_counts;
   EXPECT_THAT(m.elements_a, ::testing::IsSupersetOf({6, 7, 8, 9}));
   EXPECT_THAT(m.elements_a, ::testing::IsSubsetOf({5, 6, 7, 8, 9}));
   EXPECT_EQ(m.elements_b, expected_elements_b);
@@ -378,8 +385,8 @@ void check_sliding(const Scene& scene, const std::set<int>& expected_elements_b)
   // Local problems of the candidate pairs (the neighbours of the contact pair
   // included) must converge or be classified; none may hit the iteration cap.
   EXPECT_EQ(status_count(run.statistics, LocalStatus::not_converged), 0)
-      << "converged " << status_count(run.statistics, LocalStatus::converged) << ", outside_element "
-      << status_count(run.statistics, LocalStatus::outside_element);
+      << "converged " << status_count(run.statistics, LocalStatus::converged)
+      << ", outside_element " << status_count(run.statistics, LocalStatus::outside_element);
 }
 
 TEST(MsmsSlidingTest, PerpendicularBeamKeepsOneContactAcrossElementEndsOfA) {
@@ -473,7 +480,8 @@ penalty = 1.0e8
   ASSERT_EQ(run.substeps.size(), 165u);
   const SlidingMeasurements m = measure_sliding(run);
   EXPECT_EQ(m.first_contact_substep, 3);
-  EXPECT_EQ(m.wrong_count_substeps, 0) << "sub-steps without exactly one contact:" << m.wrong_counts;
+  EXPECT_EQ(m.wrong_count_substeps, 0)
+      << "sub-steps without exactly one contact:" << m.wrong_counts;
   EXPECT_EQ(m.elements_a, (std::set<int>{3, 4}));
   EXPECT_LT(m.largest_relative_jump, 0.05);
 }
@@ -514,7 +522,8 @@ TEST(ElementPairContactHistoryTest, RollbackReturnsToTheCommittedHistory) {
   ASSERT_GT(pairs, 0u);
 
   contact.begin_substep(model, state);
-  for (int iteration = 0; iteration < 3; ++iteration) ASSERT_TRUE(contact.assemble(model, state, assembly));
+  for (int iteration = 0; iteration < 3; ++iteration)
+    ASSERT_TRUE(contact.assemble(model, state, assembly));
   EXPECT_THAT(std::vector<double>(contact.seen.begin(), contact.seen.begin() + pairs),
               ::testing::Each(-1.0));
   EXPECT_THAT(std::vector<double>(contact.seen.end() - pairs, contact.seen.end()),
@@ -582,7 +591,8 @@ TEST(ElementPairContactHistoryTest, PairsLeavingTheCandidatesForgetTheirHistory)
 TEST(MsmsBisectionTest, BisectedPressEndsWhereSmallSubstepsEnd) {
   const std::string file = scene_path("validation/crossing_cantilevers_circular.toml");
   const Scene coarse = read_scene(file);
-  const Scene fine = parse_scene(replace_once(read_text(file), "substeps = 4", "substeps = 64"), file);
+  const Scene fine =
+      parse_scene(replace_once(read_text(file), "substeps = 4", "substeps = 64"), file);
   ContactSettings settings = coarse.contact;
   settings.penalty = 1e9;
   const ContactRun coarse_run = solve_with_contact(coarse, settings);
@@ -631,7 +641,8 @@ TEST(ContactFactoryTest, RejectsNonPositivePenaltyAndUnknownFormulation) {
   none.formulation = "none";
   none.penalty = 0.0;
   EXPECT_EQ(make_contact_formulation(scene.model, none), nullptr);
-  const std::unique_ptr<ContactFormulation> msms = make_contact_formulation(scene.model, scene.contact);
+  const std::unique_ptr<ContactFormulation> msms =
+      make_contact_formulation(scene.model, scene.contact);
   ASSERT_NE(msms, nullptr);
   EXPECT_EQ(msms->name(), "msms");
 }

@@ -77,9 +77,9 @@ TEST(MsmsLocalProblemTest, ResidualAndHessianMatchFiniteDifferences) {
       const Eigen::Vector4d dc = h * Eigen::Vector4d::Unit(k);
       const double fd = (objective(a, b, c + dc) - objective(a, b, c - dc)) / (2 * h);
       EXPECT_NEAR(ev.residual[k], fd, 1e-6 * std::max(1.0, ev.residual.cwiseAbs().maxCoeff()));
-      const Eigen::Vector4d fd_h =
-          (evaluate_msms_local(a, b, c + dc).residual - evaluate_msms_local(a, b, c - dc).residual) /
-          (2 * h);
+      const Eigen::Vector4d fd_h = (evaluate_msms_local(a, b, c + dc).residual -
+                                    evaluate_msms_local(a, b, c - dc).residual) /
+                                   (2 * h);
       EXPECT_LT((ev.hessian.col(k) - fd_h).cwiseAbs().maxCoeff(),
                 1e-6 * std::max(1.0, ev.hessian.cwiseAbs().maxCoeff()));
     }
@@ -118,7 +118,8 @@ TEST(MsmsLocalProblemTest, CrossingCircularBeamsHaveExactGapFromScratch) {
   const double radius = 0.1;
   const SuperellipseSection circle(radius, radius, 2.0);
   for (int trial = 0; trial < 20; ++trial) {
-    const double height = trial % 2 == 0 ? 0.2 + 0.1 * std::abs(u(rng)) : 0.2 - 0.03 * std::abs(u(rng));
+    const double height =
+        trial % 2 == 0 ? 0.2 + 0.1 * std::abs(u(rng)) : 0.2 - 0.03 * std::abs(u(rng));
     const double angle = 0.3 + 2.5 * std::abs(u(rng));
     const double zeta_a = 0.8 * u(rng);
     const double zeta_b = 0.8 * u(rng);
@@ -134,13 +135,15 @@ TEST(MsmsLocalProblemTest, CrossingCircularBeamsHaveExactGapFromScratch) {
     EXPECT_NEAR((s.point_a - s.point_b - s.gap * s.normal).norm(), 0.0, 1e-14);
     // Inertia and conditioning of D H D, D = diag(1/|∂g/∂c_i|), against an eigen-solve:
     // the measure is a lower bound of min|λ|/(|g|/ℓ) within a factor 2.
-    const MsmsLocalEvaluation ev = evaluate_msms_local(BeamSurface(pair.a), BeamSurface(pair.b), s.c);
+    const MsmsLocalEvaluation ev =
+        evaluate_msms_local(BeamSurface(pair.a), BeamSurface(pair.b), s.c);
     const Eigen::Vector4d d = ev.jacobian.colwise().norm().cwiseInverse().transpose();
     const Eigen::Matrix4d hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(hs);
     EXPECT_EQ(s.negative_hessian_eigenvalues, (eig.eigenvalues().array() < 0.0).count());
     EXPECT_EQ(s.negative_hessian_eigenvalues > 0, height < 2.0 * radius) << "trial " << trial;
-    const double exact_measure = eig.eigenvalues().cwiseAbs().minCoeff() / (std::abs(s.gap) / radius);
+    const double exact_measure =
+        eig.eigenvalues().cwiseAbs().minCoeff() / (std::abs(s.gap) / radius);
     EXPECT_LE(s.near_parallel_measure, exact_measure * (1 + 1e-9));
     EXPECT_GE(s.near_parallel_measure, 0.5 * exact_measure * (1 - 1e-9));
   }
@@ -179,7 +182,8 @@ TEST(MsmsLocalProblemTest, StartsOnTheFarSidesReachTheSeparatedMinimum) {
   const CrossingPair pair = crossing_pair(ellipse, ellipse, 0.3, 0.5 * kPi, 0.0, 0.0);
   for (const Eigen::Vector4d& start : {Eigen::Vector4d(0.0, 1.5 * kPi, 0.0, 1.5 * kPi),
                                        Eigen::Vector4d(0.0, 1.5 * kPi, 0.0, 0.5 * kPi)}) {
-    ASSERT_LT(evaluate_msms_local(BeamSurface(pair.a), BeamSurface(pair.b), start).residual.norm(), 1e-15);
+    ASSERT_LT(evaluate_msms_local(BeamSurface(pair.a), BeamSurface(pair.b), start).residual.norm(),
+              1e-15);
     const MsmsLocalSolution s = solve_msms_local_problem(pair.a, pair.b, start, false);
     ASSERT_EQ(s.status, LocalStatus::converged);
     EXPECT_NEAR(s.gap, 0.1, 1e-12);
@@ -261,13 +265,15 @@ TEST(MsmsLocalProblemTest, FlatFacesFindTheTrueMinimum) {
   };
   const Case cases[] = {{0.21, 1.2, 0.2, -0.15}, {0.2, 0.7, -0.3, 0.1}, {0.215, 1.57, 0.25, 0.2}};
   for (const Case& k : cases) {
-    const CrossingPair pair = crossing_pair(sa, sb, k.height, k.angle, 0.1, -0.2, k.twist_a, k.twist_b);
+    const CrossingPair pair =
+        crossing_pair(sa, sb, k.height, k.angle, 0.1, -0.2, k.twist_a, k.twist_b);
     const MsmsLocalSolution s =
         solve_msms_local_problem(pair.a, pair.b, msms_initial_guess(pair.a, pair.b), false);
     ASSERT_EQ(s.status, LocalStatus::converged);
     const BeamSurface a(pair.a), b(pair.b);
-    const double reference = brute_force_distance(a, b, Eigen::Vector4d(0.1, 0.5 * kPi, -0.2, 1.5 * kPi),
-                                                  Eigen::Vector4d(0.5, 1.2, 0.5, 1.2));
+    const double reference =
+        brute_force_distance(a, b, Eigen::Vector4d(0.1, 0.5 * kPi, -0.2, 1.5 * kPi),
+                             Eigen::Vector4d(0.5, 1.2, 0.5, 1.2));
     EXPECT_GT(s.gap, 0.0);
     EXPECT_LT(s.gap, 0.05);
     EXPECT_NEAR(s.gap, reference, 1e-9) << "height " << k.height;
@@ -288,8 +294,8 @@ TEST(MsmsLocalProblemTest, UntwistedFlatFacesAreSingular) {
   EXPECT_FALSE(s.in_contact);  // separated
   // Pressed together by 0.005 the same flat-on-flat pair is a contact that acts.
   const CrossingPair pressed = crossing_pair(sa, sb, 0.175, 1.2, 0.0, 0.0);
-  const MsmsLocalSolution p =
-      solve_msms_local_problem(pressed.a, pressed.b, msms_initial_guess(pressed.a, pressed.b), false);
+  const MsmsLocalSolution p = solve_msms_local_problem(
+      pressed.a, pressed.b, msms_initial_guess(pressed.a, pressed.b), false);
   EXPECT_EQ(p.status, LocalStatus::near_parallel);
   EXPECT_NEAR(p.gap, -0.005, 1e-12);
   EXPECT_TRUE(p.in_contact);
@@ -300,12 +306,14 @@ TEST(MsmsLocalProblemTest, HessianPseudoInverse) {
   // the Moore-Penrose identities H P H = H, P H P = P hold (P symmetric).
   const SuperellipseSection ellipse(0.2, 0.1, 2.0);
   const CrossingPair regular = crossing_pair(ellipse, ellipse, 0.19, 1.1, 0.2, -0.1, 0.3, -0.2);
-  const MsmsLocalSolution sr =
-      solve_msms_local_problem(regular.a, regular.b, msms_initial_guess(regular.a, regular.b), false);
+  const MsmsLocalSolution sr = solve_msms_local_problem(
+      regular.a, regular.b, msms_initial_guess(regular.a, regular.b), false);
   ASSERT_EQ(sr.status, LocalStatus::converged);
-  const MsmsLocalEvaluation er = evaluate_msms_local(BeamSurface(regular.a), BeamSurface(regular.b), sr.c);
+  const MsmsLocalEvaluation er =
+      evaluate_msms_local(BeamSurface(regular.a), BeamSurface(regular.b), sr.c);
   int dropped = -1;
-  const Eigen::Matrix4d pr = msms_hessian_pseudo_inverse(er, 1e-6 * std::abs(sr.gap) / 0.2, &dropped);
+  const Eigen::Matrix4d pr =
+      msms_hessian_pseudo_inverse(er, 1e-6 * std::abs(sr.gap) / 0.2, &dropped);
   EXPECT_EQ(dropped, 0);
   EXPECT_LT((er.hessian * pr - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-9);
 
@@ -314,8 +322,10 @@ TEST(MsmsLocalProblemTest, HessianPseudoInverse) {
   const MsmsLocalSolution sf =
       solve_msms_local_problem(flat.a, flat.b, msms_initial_guess(flat.a, flat.b), false);
   ASSERT_EQ(sf.status, LocalStatus::near_parallel);
-  const MsmsLocalEvaluation ef = evaluate_msms_local(BeamSurface(flat.a), BeamSurface(flat.b), sf.c);
-  const Eigen::Matrix4d pf = msms_hessian_pseudo_inverse(ef, 1e-6 * std::abs(sf.gap) / 0.1, &dropped);
+  const MsmsLocalEvaluation ef =
+      evaluate_msms_local(BeamSurface(flat.a), BeamSurface(flat.b), sf.c);
+  const Eigen::Matrix4d pf =
+      msms_hessian_pseudo_inverse(ef, 1e-6 * std::abs(sf.gap) / 0.1, &dropped);
   EXPECT_EQ(dropped, 2);
   EXPECT_TRUE(pf.allFinite());
   const double h_scale = ef.hessian.cwiseAbs().maxCoeff();
@@ -341,7 +351,8 @@ TEST(MsmsLocalProblemTest, ParallelBeamsAreNearParallel) {
     const CrossingPair pair = crossing_pair(circle, circle, 0.3, angle, 0.1, 0.0);
     const MsmsLocalSolution s =
         solve_msms_local_problem(pair.a, pair.b, msms_initial_guess(pair.a, pair.b), false);
-    const MsmsLocalEvaluation ev = evaluate_msms_local(BeamSurface(pair.a), BeamSurface(pair.b), s.c);
+    const MsmsLocalEvaluation ev =
+        evaluate_msms_local(BeamSurface(pair.a), BeamSurface(pair.b), s.c);
     const Eigen::Vector4d d = ev.jacobian.colwise().norm().cwiseInverse().transpose();
     const Eigen::Matrix4d hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
     const double exact_measure =
@@ -360,8 +371,8 @@ TEST(MsmsLocalProblemTest, ParallelBeamsAreNearParallel) {
   EXPECT_LT(near_parallel_count, 22);
   // A clear crossing angle of the same pair is a proper contact.
   const CrossingPair crossing = crossing_pair(circle, circle, 0.3, 0.3, 0.1, 0.0);
-  const MsmsLocalSolution s =
-      solve_msms_local_problem(crossing.a, crossing.b, msms_initial_guess(crossing.a, crossing.b), false);
+  const MsmsLocalSolution s = solve_msms_local_problem(
+      crossing.a, crossing.b, msms_initial_guess(crossing.a, crossing.b), false);
   EXPECT_EQ(s.status, LocalStatus::converged);
   EXPECT_NEAR(s.gap, 0.1, 1e-12);
 }
@@ -405,7 +416,8 @@ TEST(MsmsLocalProblemTest, PointRunningFarOutOfTheElementStopsEarly) {
   EXPECT_TRUE(t.in_contact);
   const MsmsLocalSolution from_guess =
       solve_msms_local_problem(inside.a, inside.b, msms_initial_guess(inside.a, inside.b), false);
-  EXPECT_EQ(t.iterations, from_guess.iterations);  // walking back from 4.5 would take ≥ 8 steps of 0.5
+  EXPECT_EQ(t.iterations,
+            from_guess.iterations);  // walking back from 4.5 would take ≥ 8 steps of 0.5
 }
 
 TEST(MsmsLocalProblemTest, StartOnAnIntersectionCurveIsNotAContact) {
@@ -421,7 +433,8 @@ TEST(MsmsLocalProblemTest, StartOnAnIntersectionCurveIsNotAContact) {
   // A: e1 = y, e2 = z, ζ_A = x. B: e1 = z × (cos, sin, 0) = −x, e2 = z, ζ_B = y.
   const Eigen::Vector4d on_curve(x, std::atan2(z, y), y, std::atan2(z - d, -x));
   const BeamSurface a(pair.a), b(pair.b);
-  ASSERT_LT((a.position(on_curve[0], on_curve[1]) - b.position(on_curve[2], on_curve[3])).norm(), 1e-15);
+  ASSERT_LT((a.position(on_curve[0], on_curve[1]) - b.position(on_curve[2], on_curve[3])).norm(),
+            1e-15);
   for (bool was_penetrating : {false, true}) {
     const MsmsLocalSolution s = solve_msms_local_problem(pair.a, pair.b, on_curve, was_penetrating);
     EXPECT_NE(s.status, LocalStatus::not_converged);
@@ -436,8 +449,10 @@ TEST(MsmsLocalProblemTest, StartOnAnIntersectionCurveIsNotAContact) {
 TEST(MsmsLocalProblemTest, InitialGuessOfParallelAndCrossingChords) {
   const SuperellipseSection circle(0.1, 0.1, 2.0);
   // Parallel chords overlapping on x ∈ [0, 1] (A: [−1, 1], B: [0, 2]): middle x = 0.5.
-  const ElementSurfaceNodes a = straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, circle);
-  const ElementSurfaceNodes b = straight_element(Vec3(0, 0, 0.3), Vec3(2, 0, 0.3), Vec3::UnitY(), 0.0, circle);
+  const ElementSurfaceNodes a =
+      straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, circle);
+  const ElementSurfaceNodes b =
+      straight_element(Vec3(0, 0, 0.3), Vec3(2, 0, 0.3), Vec3::UnitY(), 0.0, circle);
   const Eigen::Vector4d c = msms_initial_guess(a, b);
   EXPECT_NEAR(c[0], 0.5, 1e-14);
   EXPECT_NEAR(c[2], -0.5, 1e-14);

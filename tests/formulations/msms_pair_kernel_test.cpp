@@ -47,7 +47,8 @@ Pair random_penetrating_pair(std::mt19937& rng, const SuperellipseSection& sa,
   for (ElementSurfaceNodes* e : {&pair.a, &pair.b}) {
     for (int i = 0; i < 2; ++i) {
       e->position[i] += random_vector(rng, 0.005);
-      e->rotation_converged[i] = rotation_from_vector(random_vector(rng, 0.05)) * e->rotation_converged[i];
+      e->rotation_converged[i] =
+          rotation_from_vector(random_vector(rng, 0.05)) * e->rotation_converged[i];
       e->alpha[i] = random_vector(rng, 0.06);
     }
   }
@@ -82,7 +83,9 @@ class MsmsPairKernelTest : public ::testing::Test {
     delete sections_;
     sections_ = nullptr;
   }
-  static const SuperellipseSection& section(int i) { return *(*sections_)[static_cast<std::size_t>(i) % sections_->size()]; }
+  static const SuperellipseSection& section(int i) {
+    return *(*sections_)[static_cast<std::size_t>(i) % sections_->size()];
+  }
   static std::vector<std::unique_ptr<SuperellipseSection>>* sections_;
 };
 
@@ -90,7 +93,8 @@ std::vector<std::unique_ptr<SuperellipseSection>>* MsmsPairKernelTest::sections_
 
 MsmsPairResult kernel(const Pair& pair, const Eigen::Vector4d& start, bool was_penetrating) {
   MsmsPairResult result;
-  msms_pair_kernel(pair.a, pair.b, kPenalty, start, was_penetrating, MsmsLocalOptions{}, true, result);
+  msms_pair_kernel(pair.a, pair.b, kPenalty, start, was_penetrating, MsmsLocalOptions{}, true,
+                   result);
   return result;
 }
 
@@ -104,7 +108,8 @@ TEST_F(MsmsPairKernelTest, ResidualAndTangentMatchFiniteDifferences) {
   for (int trial = 0; trial < 10; ++trial) {
     const Pair pair = random_penetrating_pair(rng, section(trial), section(trial + 2), 0.03);
     const MsmsPairResult base = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
-    ASSERT_TRUE(base.active) << "trial " << trial << " status " << static_cast<int>(base.local.status);
+    ASSERT_TRUE(base.active) << "trial " << trial << " status "
+                             << static_cast<int>(base.local.status);
     MsmsPairVector fd_residual;
     MsmsPairMatrix fd_tangent;
     for (int k = 0; k < kMsmsPairDofs; ++k) {
@@ -161,8 +166,9 @@ TEST_F(MsmsPairKernelTest, SwappingAAndBGivesTheSameContact) {
     permuted << ba.residual.tail<12>(), ba.residual.head<12>();
     EXPECT_LT(max_abs(ab.residual - permuted) / max_abs(ab.residual), 1e-9);
     MsmsPairMatrix permuted_tangent;
-    permuted_tangent << ba.tangent.bottomRightCorner<12, 12>(), ba.tangent.bottomLeftCorner<12, 12>(),
-        ba.tangent.topRightCorner<12, 12>(), ba.tangent.topLeftCorner<12, 12>();
+    permuted_tangent << ba.tangent.bottomRightCorner<12, 12>(),
+        ba.tangent.bottomLeftCorner<12, 12>(), ba.tangent.topRightCorner<12, 12>(),
+        ba.tangent.topLeftCorner<12, 12>();
     EXPECT_LT(max_abs(ab.tangent - permuted_tangent) / max_abs(ab.tangent), 1e-8);
   }
 }
@@ -181,8 +187,10 @@ TEST_F(MsmsPairKernelTest, NodalForcesAreInEquilibrium) {
       const ElementSurfaceNodes& e = k < 2 ? pair.a : pair.b;
       const int node = k % 2;
       const Vec3 force = -r.residual.segment<3>(6 * k);
-      const Vec3 moment =
-          -rodrigues_xi(e.alpha[node]).transpose().partialPivLu().solve(Vec3(r.residual.segment<3>(6 * k + 3)));
+      const Vec3 moment = -rodrigues_xi(e.alpha[node])
+                               .transpose()
+                               .partialPivLu()
+                               .solve(Vec3(r.residual.segment<3>(6 * k + 3)));
       total_force += force;
       total_moment += e.position[node].cross(force) + moment;
       if (k < 2) {
@@ -197,15 +205,17 @@ TEST_F(MsmsPairKernelTest, NodalForcesAreInEquilibrium) {
     EXPECT_NEAR(total_moment.norm(), 0.0, 1e-11 * scale);
     EXPECT_NEAR((moment_a_about_axis - r.moment_on_a_about_axis_point).norm(), 0.0, 1e-11 * scale);
     // The force on A is ε|s| along the normal from B towards A.
-    EXPECT_NEAR((r.force_on_a - kPenalty * (-r.local.gap) * r.local.normal).norm(), 0.0, 1e-12 * scale);
+    EXPECT_NEAR((r.force_on_a - kPenalty * (-r.local.gap) * r.local.normal).norm(), 0.0,
+                1e-12 * scale);
   }
 }
 
 TEST_F(MsmsPairKernelTest, PaperCaseOneForceAndZeroAxisMomentForCircles) {
   const SuperellipseSection& ellipse = section(0);
   // Crossing at right angle, axes 0.19 apart, b = 0.1 vertical: penetration 0.01.
-  const Pair pair{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, ellipse),
-                  straight_element(Vec3(0, -1, 0.19), Vec3(0, 1, 0.19), -Vec3::UnitX(), 0.0, ellipse)};
+  const Pair pair{
+      straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, ellipse),
+      straight_element(Vec3(0, -1, 0.19), Vec3(0, 1, 0.19), -Vec3::UnitX(), 0.0, ellipse)};
   const MsmsPairResult r = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
   ASSERT_TRUE(r.active);
   EXPECT_NEAR(r.local.gap, -0.01, 1e-13);
@@ -216,13 +226,15 @@ TEST_F(MsmsPairKernelTest, PaperCaseOneForceAndZeroAxisMomentForCircles) {
   // Twisted circular beams: the force passes through the axis (zero moment about it);
   // the same twist on the ellipse gives a moment about A's axis.
   const SuperellipseSection& circle = section(1);
-  const Pair circles{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.7, circle),
-                     straight_element(Vec3(0, -1, 0.19), Vec3(0, 1, 0.19), -Vec3::UnitX(), -0.4, circle)};
+  const Pair circles{
+      straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.7, circle),
+      straight_element(Vec3(0, -1, 0.19), Vec3(0, 1, 0.19), -Vec3::UnitX(), -0.4, circle)};
   const MsmsPairResult rc = kernel(circles, msms_initial_guess(circles.a, circles.b), false);
   ASSERT_TRUE(rc.active);
   EXPECT_NEAR(rc.moment_on_a_about_axis_point.norm(), 0.0, 1e-10);
-  const Pair twisted{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.3, ellipse),
-                     straight_element(Vec3(0, -1, 0.16), Vec3(0, 1, 0.16), -Vec3::UnitX(), 0.0, ellipse)};
+  const Pair twisted{
+      straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.3, ellipse),
+      straight_element(Vec3(0, -1, 0.16), Vec3(0, 1, 0.16), -Vec3::UnitX(), 0.0, ellipse)};
   const MsmsPairResult rt = kernel(twisted, msms_initial_guess(twisted.a, twisted.b), false);
   ASSERT_TRUE(rt.active);
   EXPECT_GT(std::abs(rt.moment_on_a_about_axis_point.x()), 1e-3 * rt.force_on_a.norm());
@@ -256,8 +268,8 @@ MsmsPairVector translation_of_a(const Vec3& t) {
 // crossing at right angle), pressed by `depth`: D H D is singular, the contact acts.
 Pair flat_on_flat_pair(const SuperellipseSection& section, double depth) {
   return Pair{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, section),
-              straight_element(Vec3(0, -1, 2 * section.b() - depth), Vec3(0, 1, 2 * section.b() - depth),
-                               -Vec3::UnitX(), 0.0, section)};
+              straight_element(Vec3(0, -1, 2 * section.b() - depth),
+                               Vec3(0, 1, 2 * section.b() - depth), -Vec3::UnitX(), 0.0, section)};
 }
 
 TEST_F(MsmsPairKernelTest, FlatOnFlatContactActsWithExactGapAndForce) {
@@ -302,9 +314,8 @@ TEST_F(MsmsPairKernelTest, DegenerateContactsHaveExactResidualAndSymmetricTangen
     ASSERT_TRUE(base.active) << "pair " << i;
     const double scale = max_abs(base.residual);
     for (int trial = 0; trial < 4; ++trial) {
-      MsmsPairVector v = MsmsPairVector::NullaryExpr([&] {
-        return std::uniform_real_distribution<double>(-1.0, 1.0)(rng);
-      });
+      MsmsPairVector v = MsmsPairVector::NullaryExpr(
+          [&] { return std::uniform_real_distribution<double>(-1.0, 1.0)(rng); });
       if (i == 2) {
         // Parallel axes: any relative rotation sends the point to an element end, so
         // only rigid translations of A and B keep the configuration degenerate.
@@ -334,12 +345,14 @@ TEST_F(MsmsPairKernelTest, DegenerateContactsHaveExactResidualAndSymmetricTangen
 
 TEST_F(MsmsPairKernelTest, SeparatedPairIsInactiveButReported) {
   const SuperellipseSection& ellipse = section(0);
-  const Pair pair{straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, ellipse),
-                  straight_element(Vec3(0, -1, 0.3), Vec3(0, 1, 0.3), -Vec3::UnitX(), 0.0, ellipse)};
+  const Pair pair{
+      straight_element(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3::UnitY(), 0.0, ellipse),
+      straight_element(Vec3(0, -1, 0.3), Vec3(0, 1, 0.3), -Vec3::UnitX(), 0.0, ellipse)};
   MsmsPairResult r;
   r.residual.setOnes();
   r.tangent.setOnes();
-  msms_pair_kernel(pair.a, pair.b, kPenalty, msms_initial_guess(pair.a, pair.b), false, MsmsLocalOptions{}, true, r);
+  msms_pair_kernel(pair.a, pair.b, kPenalty, msms_initial_guess(pair.a, pair.b), false,
+                   MsmsLocalOptions{}, true, r);
   EXPECT_FALSE(r.active);
   EXPECT_EQ(r.local.status, LocalStatus::converged);
   EXPECT_NEAR(r.local.gap, 0.1, 1e-13);
