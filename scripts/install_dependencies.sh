@@ -6,7 +6,8 @@ packages=(build-essential cmake ninja-build pkg-config
   libeigen3-dev libsuitesparse-dev libfcl-dev libccd-dev libnlopt-cxx-dev
   libbenchmark-dev libgtest-dev libgmock-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
-  python3-matplotlib python3-numpy)
+  python3-matplotlib python3-numpy python3-jsonschema python3-meshio
+  clang-format git)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,67 +1,124 @@
 // beamcontact: the command line of the benchmark harness.
-//   beamcontact run SCENE [--out DIR] [--formulation F] [--penalty EPS] [--no-vtk]
+//   beamcontact run SCENE [--out DIR] [--formulation F] [--penalty EPS] [--no-vtk] [--quiet]
 //   beamcontact check SCENE...
 //   beamcontact suite NAME [--results DIR] [--runs DIR]
-// Exit codes: 0 success, 1 a run did not converge, 2 bad input.
+// Exit codes (kExit* below, listed in --help): 0 success, 1 a run did not converge,
+// 2 bad input (scene file or command line), 3 an output could not be written,
+// 4 internal error.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 
+#include "benchmarks/harness/output_files.hpp"
+#include "benchmarks/harness/provenance.hpp"
 #include "benchmarks/harness/run_scene.hpp"
 #include "benchmarks/harness/scene.hpp"
 #include "benchmarks/harness/suite.hpp"
+#include "formulations/contact_factory.hpp"
 
 namespace {
 
+constexpr int kExitSuccess = 0;
 constexpr int kExitNotConverged = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitOutputFailed = 3;
+constexpr int kExitInternalError = 4;
 
-int run_command(const std::string& scene_file, const std::string& out,
-                const std::string& formulation, std::optional<double> penalty, bool no_vtk,
-                bool quiet) {
-  bc::Scene scene = bc::read_scene(scene_file);
+constexpr const char* kExitCodeHelp =
+    "Exit codes:\n"
+    "  0  success (every run converged; check: every scene valid)\n"
+    "  1  a run did not converge (its outputs hold what converged; the reason is in\n"
+    "     summary.json and on stderr)\n"
+    "  2  bad input: a scene file, a suite name, a command-line option or\n"
+    "     BEAMCONTACT_DATA_DIR (nothing is written)\n"
+    "  3  an output file or folder could not be written (permissions, full disk)\n"
+    "  4  internal error (please report it with the scene)";
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+struct RunArguments {
+  std::string scene_file;
+  std::string out;
+  std::string formulation;
+  std::optional<double> penalty;
+  bool no_vtk = false;
+  bool quiet = false;
+};
+
+int run_command(const RunArguments& arguments) {
+  bc::Scene scene = bc::read_scene(arguments.scene_file);
   bc::RunOptions options;
-  options.output_dir =
-      out.empty() ? std::filesystem::path("runs") / scene.name : std::filesystem::path(out);
-  if (!formulation.empty()) options.formulation = formulation;
-  options.penalty = penalty;
-  if (no_vtk) options.vtk = false;
-  options.progress = !quiet;
+  options.output_dir = arguments.out.empty() ? std::filesystem::path("runs") / scene.name
+                                             : std::filesystem::path(arguments.out);
+  if (!arguments.formulation.empty()) options.formulation = arguments.formulation;
+  options.penalty = arguments.penalty;
+  if (arguments.no_vtk) options.vtk = false;
+  options.progress = !arguments.quiet;
   const bc::RunOutcome outcome = bc::run_scene(std::move(scene), options);
   const bc::SolveResult& solve = outcome.solve;
+  const std::string& file = arguments.scene_file;
   if (solve.converged) {
     std::fprintf(stderr,
                  "%s: converged, %d sub-steps, %d Newton iterations, %d bisections, %.3f s -> %s\n",
-                 scene_file.c_str(), solve.substeps, solve.newton_iterations, solve.bisections,
+                 file.c_str(), solve.substeps, solve.newton_iterations, solve.bisections,
                  outcome.wall_time_s, outcome.output_dir.string().c_str());
-    return 0;
+    return kExitSuccess;
   }
   std::fprintf(stderr, "%s: NOT converged: stopped at t = %.6g: %s (outputs up to there in %s)\n",
-               scene_file.c_str(), solve.final_time, solve.failure.c_str(),
+               file.c_str(), solve.final_time, solve.failure.c_str(),
                outcome.output_dir.string().c_str());
   return kExitNotConverged;
+}
+
+int check_command(const std::vector<std::string>& files) {
+  for (const std::string& file : files) {
+    bc::Scene scene = bc::read_scene(file);
+    bc::apply_run_options(scene, bc::RunOptions{});
+    std::printf("%s: ok (%zu beams, %zu elements, %zu nodes, %zu steps, contact %s)\n",
+                file.c_str(), scene.model.beams.size(), scene.model.elements.size(),
+                scene.model.nodes.size(), scene.model.steps.size(),
+                scene.contact.formulation.c_str());
+  }
+  return kExitSuccess;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"beamcontact: benchmark harness for beam-to-beam contact formulations"};
-  app.set_version_flag("--version", BEAMCONTACT_VERSION);
+  CLI::App app{"beamcontact " + bc::build_info().version +
+               ": benchmark harness for beam-to-beam contact formulations"};
+  app.set_version_flag("--version", std::string(bc::build_info().version) + " (commit " +
+                                        bc::build_info().git_commit + ", " +
+                                        bc::build_info().build_type + ")");
   app.require_subcommand(1);
+  app.footer(kExitCodeHelp);
+  app.option_defaults()->always_capture_default();
 
-  std::string scene_file, out, formulation;
-  std::optional<double> penalty;
-  bool no_vtk = false, quiet = false;
+  RunArguments run_arguments;
   CLI::App* run = app.add_subcommand("run", "solve one scene and write its outputs");
-  run->add_option("scene", scene_file, "scene file (TOML)")->required();
-  run->add_option("--out", out, "output folder (default: runs/<scene name>)");
-  run->add_option("--formulation", formulation,
-                  "contact formulation: none, msms, point_to_point, line_to_line, node_to_surface");
-  run->add_option("--penalty", penalty, "penalty parameter [N/m], overrides the scene");
-  run->add_flag("--no-vtk", no_vtk, "do not write ParaView files");
-  run->add_flag("--quiet", quiet, "no progress line");
+  run->add_option("scene", run_arguments.scene_file, "scene file (TOML)")->required();
+  run->add_option("--out", run_arguments.out, "output folder (default: runs/<scene name>)");
+  run->add_option("--formulation", run_arguments.formulation,
+                  "contact formulation, overrides the scene's [contact] formulation")
+      ->check(CLI::Validator(
+          [](std::string& name) -> std::string {
+            const std::vector<std::string>& names = bc::known_formulations();
+            if (std::find(names.begin(), names.end(), name) != names.end()) return {};
+            return "unknown formulation '" + name + "' (registered: " + joined(names) + ")";
+          },
+          "FORMULATION"))
+      ->option_text("one of: " + joined(bc::known_formulations()));
+  run->add_option("--penalty", run_arguments.penalty,
+                  "penalty parameter, overrides the scene (> 0; units of the formulation)");
+  run->add_flag("--no-vtk", run_arguments.no_vtk, "do not write ParaView files");
+  run->add_flag("--quiet", run_arguments.quiet, "no progress line");
 
   std::vector<std::string> check_files;
   CLI::App* check = app.add_subcommand("check", "validate scene files without solving");
@@ -70,35 +127,38 @@ int main(int argc, char** argv) {
   std::string suite_name, results_dir = "results", runs_dir = "runs";
   CLI::App* suite =
       app.add_subcommand("suite", "run a named suite and write its tables and figures");
-  suite->add_option("name", suite_name, "suite name (" + bc::suite_names() + ")")->required();
+  suite->add_option("name", suite_name, "suite name")
+      ->required()
+      ->check(CLI::IsMember(bc::suite_names()));
   suite->add_option("--results", results_dir, "folder for tables and figures");
   suite->add_option("--runs", runs_dir, "folder for the individual runs");
 
-  CLI11_PARSE(app, argc, argv);
   try {
-    if (*run) return run_command(scene_file, out, formulation, penalty, no_vtk, quiet);
-    if (*check) {
-      for (const std::string& file : check_files) {
-        bc::Scene scene = bc::read_scene(file);
-        bc::apply_run_options(scene, bc::RunOptions{});
-        std::printf("%s: ok (%zu beams, %zu elements, %zu nodes, %zu steps, contact %s)\n",
-                    file.c_str(), scene.model.beams.size(), scene.model.elements.size(),
-                    scene.model.nodes.size(), scene.model.steps.size(),
-                    scene.contact.formulation.c_str());
-      }
-      return 0;
-    }
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int printed = app.exit(error);
+    return printed == 0 ? kExitSuccess : kExitBadInput;
+  }
+  try {
+    if (*run) return run_command(run_arguments);
+    if (*check) return check_command(check_files);
     if (*suite) {
-      return bc::run_suite(suite_name, BEAMCONTACT_SOURCE_DIR, results_dir, runs_dir)
-                 ? 0
+      return bc::run_suite(suite_name, bc::data_directory(), results_dir, runs_dir)
+                 ? kExitSuccess
                  : kExitNotConverged;
     }
   } catch (const bc::SceneError& error) {
     std::fprintf(stderr, "error: %s\n", error.what());
     return kExitBadInput;
-  } catch (const std::exception& error) {
+  } catch (const bc::DataDirectoryError& error) {
     std::fprintf(stderr, "error: %s\n", error.what());
     return kExitBadInput;
+  } catch (const bc::OutputError& error) {
+    std::fprintf(stderr, "error: output: %s\n", error.what());
+    return kExitOutputFailed;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "internal error: %s\n", error.what());
+    return kExitInternalError;
   }
-  return 0;
+  return kExitSuccess;
 }

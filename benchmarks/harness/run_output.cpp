@@ -1,5 +1,8 @@
 #include "benchmarks/harness/run_output.hpp"
 
+#include "benchmarks/harness/output_files.hpp"
+#include "benchmarks/harness/provenance.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -107,32 +110,6 @@ class CsvRow {
   bool first_ = true;
 };
 
-/// Write `content` to `path` through "<path>.tmp" and a rename, so that `path` is
-/// either absent, the old file, or the complete new one.
-void write_atomically(const fs::path& path, const std::string& content) {
-  fs::path temporary = path;
-  temporary += ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot open " + temporary.string() + " for writing");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(temporary, ignored);
-      throw std::runtime_error("failed writing " + temporary.string());
-    }
-  }
-  std::error_code error;
-  fs::rename(temporary, path, error);
-  if (error) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw std::runtime_error("cannot rename " + temporary.string() + " to " + path.string() + ": " +
-                             error.message());
-  }
-}
-
 std::string join_csv(const std::string& header, const std::vector<std::string>& rows) {
   std::size_t size = header.size() + 1;
   for (const std::string& row : rows) size += row.size() + 1;
@@ -226,7 +203,7 @@ RunRecorder::RunRecorder(const Scene& scene, std::filesystem::path output_dir,
     for (int node : beam.nodes) check_node_index(node, node_total, "beam '" + beam.name + "'");
   }
 
-  fs::create_directories(output_dir_);
+  create_output_folder(output_dir_);
 
   Snapshot reference;
   reference.substep = 0;
@@ -245,7 +222,7 @@ RunRecorder::RunRecorder(const Scene& scene, std::filesystem::path output_dir,
   monitor_rows_.push_back(initial_monitors.str());
 
   if (output.vtk) {
-    fs::create_directories(output_dir_ / "vtk");
+    create_output_folder(output_dir_ / "vtk");
     write_vtu(reference);
   }
 }
@@ -370,10 +347,10 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   }
 
   const Model& model = scene_.model;
-  write_atomically(output_dir_ / "newton.csv",
-                   join_csv("substep,time,iteration,l_error,d_error", newton_rows_));
-  write_atomically(output_dir_ / "steps.csv",
-                   join_csv("substep,time,iterations,converged,bisections", step_rows_));
+  write_file_atomically(output_dir_ / "newton.csv",
+                        join_csv("substep,time,iteration,l_error,d_error", newton_rows_));
+  write_file_atomically(output_dir_ / "steps.csv",
+                        join_csv("substep,time,iterations,converged,bisections", step_rows_));
   std::string monitor_header = "time";
   for (const Monitor& monitor : model.monitors) {
     for (const char* quantity :
@@ -382,12 +359,12 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
       monitor_header += csv_text(monitor.name + "." + quantity);
     }
   }
-  write_atomically(output_dir_ / "monitors.csv", join_csv(monitor_header, monitor_rows_));
+  write_file_atomically(output_dir_ / "monitors.csv", join_csv(monitor_header, monitor_rows_));
   if (formulation_) {
-    write_atomically(output_dir_ / "contacts.csv",
-                     join_csv("substep,time,beam_a,element_a,beam_b,element_b,zeta_a,theta_a,"
-                              "zeta_b,theta_b,gap,fx,fy,fz,status,local_iterations",
-                              contact_rows_));
+    write_file_atomically(output_dir_ / "contacts.csv",
+                          join_csv("substep,time,beam_a,element_a,beam_b,element_b,zeta_a,theta_a,"
+                                   "zeta_b,theta_b,gap,fx,fy,fz,status,local_iterations",
+                                   contact_rows_));
   }
 
   const auto finite_or_null = [this](double value) -> nlohmann::ordered_json {
@@ -396,6 +373,10 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
     return nullptr;
   };
   nlohmann::ordered_json summary;
+  summary["schema_version"] = kSummarySchemaVersion;
+  const nlohmann::json provenance = provenance_json();
+  summary["program"] = provenance["program"];
+  summary["machine"] = provenance["machine"];
   summary["scene"] = scene_.name;
   summary["formulation"] = formulation_ ? nlohmann::ordered_json(*formulation_) : nullptr;
   summary["converged"] = result.converged;
@@ -436,7 +417,7 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
     summary["local_status_counts"] = std::move(counts);
   }
   summary["nonfinite_values_dropped"] = nonfinite_dropped_;
-  write_atomically(output_dir_ / "summary.json", summary.dump(2) + "\n");
+  write_file_atomically(output_dir_ / "summary.json", summary.dump(2) + "\n");
 }
 
 bool RunRecorder::write_vtu(const Snapshot& snapshot) {
@@ -575,7 +556,7 @@ bool RunRecorder::write_vtu(const Snapshot& snapshot) {
   out += "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
 
   const std::string name = step_file_name(snapshot.substep);
-  write_atomically(output_dir_ / "vtk" / name, out);
+  write_file_atomically(output_dir_ / "vtk" / name, out);
   vtk_files_.push_back({snapshot.time, "vtk/" + name});
   write_pvd();
   return true;
@@ -591,7 +572,7 @@ void RunRecorder::write_pvd() const {
     out += "\" group=\"\" part=\"0\" file=\"" + file.relative_path + "\"/>\n";
   }
   out += "</Collection>\n</VTKFile>\n";
-  write_atomically(output_dir_ / "results.pvd", out);
+  write_file_atomically(output_dir_ / "results.pvd", out);
 }
 
 }  // namespace bc

@@ -4,15 +4,17 @@
 // surfaces (formulation.md §3) for ParaView.
 //
 // Files written in `output_dir` (created by the constructor):
-//   summary.json   scene, formulation (string, or null for "none"), converged, substeps,
-//                  bisections, newton_iterations, wall_time_s (solve including
-//                  output), output_time_s (spent writing VTU files during the run),
-//                  solve_time_s (wall − output), final_time, failure
-//                  (empty when converged), assembly_time_s, linear_solve_time_s,
-//                  iterations_per_substep_max, iterations_per_substep_mean (0 without
-//                  sub-steps), nonfinite_values_dropped; with contact statistics also
-//                  max_penetration, active_contacts_max, local_iterations_max,
-//                  contact_time_s, broad_phase_time_s, local_status_counts {status: count}.
+//   summary.json   (schema: docs/schemas/summary.schema.json) schema_version,
+//                  program {name, version, git_commit, build_type, compiler,
+//                  sanitizers}, machine {cpu_model, cores, os}, scene, formulation (string, or null
+//                  for "none"), converged, substeps, bisections, newton_iterations, wall_time_s
+//                  (solve including output), output_time_s (spent writing VTU files during the
+//                  run), solve_time_s (wall − output), final_time, failure (empty when converged),
+//                  assembly_time_s, linear_solve_time_s, iterations_per_substep_max,
+//                  iterations_per_substep_mean (0 without sub-steps), nonfinite_values_dropped;
+//                  with contact statistics also max_penetration, active_contacts_max,
+//                  local_iterations_max, contact_time_s, broad_phase_time_s, local_status_counts
+//                  {status: count}.
 //   newton.csv     substep,time,iteration,l_error,d_error             (one row per iteration)
 //   steps.csv      substep,time,iterations,converged,bisections        (converged: 1 or 0)
 //   monitors.csv   time, then per monitor M: M.ux..M.uz (x⁰ − X [m]), M.rx..M.rz (total
@@ -37,8 +39,8 @@
 //     a NaN node position counts once for monitors.csv, if monitored, and once for the VTU).
 //   * Errors of use (a state or reaction vector whose size does not match the model,
 //     a contact naming a beam that does not exist, recording after finish) throw
-//     std::invalid_argument or std::logic_error; an I/O failure throws std::runtime_error
-//     naming the file.
+//     std::invalid_argument or std::logic_error; an I/O failure throws OutputError
+//     (output_files.hpp) naming the file.
 //
 // Buffering: CSV rows are kept in memory and written by finish(); VTU files and
 // results.pvd are written as the sub-steps come.
@@ -56,6 +58,10 @@
 #include "formulations/contact_formulation.hpp"
 
 namespace bc {
+
+/// Version of the layout of summary.json; raised whenever a field changes meaning
+/// or is removed (adding a field keeps it).
+inline constexpr int kSummarySchemaVersion = 1;
 
 class RunRecorder {
  public:

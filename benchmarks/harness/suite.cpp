@@ -1,15 +1,15 @@
 #include "benchmarks/harness/suite.hpp"
 
-#include <sys/utsname.h>
-
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "benchmarks/harness/output_files.hpp"
+#include "benchmarks/harness/process.hpp"
+#include "benchmarks/harness/provenance.hpp"
 #include "benchmarks/harness/run_scene.hpp"
 #include "benchmarks/harness/scene.hpp"
 
@@ -33,39 +33,11 @@ const std::map<std::string, std::vector<SuiteEntry>>& suites() {
   return table;
 }
 
-std::string machine_description() {
-  utsname names{};
-  uname(&names);
-  std::string cpu = "unknown CPU";
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  for (std::string line; std::getline(cpuinfo, line);) {
-    if (line.rfind("model name", 0) == 0) {
-      cpu = line.substr(line.find(':') + 2);
-      break;
-    }
-  }
-  std::ostringstream text;
-  text << cpu << ", " << names.sysname << " " << names.release << " " << names.machine;
-  return text.str();
-}
-
-// Writes `content` to `path` through a temporary file and a rename.
-void write_atomically(const std::filesystem::path& path, const std::string& content) {
-  std::filesystem::create_directories(path.parent_path());
-  const std::filesystem::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary);
-    out << content;
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
-  }
-  std::filesystem::rename(temporary, path);
-}
-
 }  // namespace
 
-std::string suite_names() {
-  std::string names = "default";
-  for (const auto& [name, entries] : suites()) names += ", " + name;
+std::vector<std::string> suite_names() {
+  std::vector<std::string> names{"default"};
+  for (const auto& [name, entries] : suites()) names.push_back(name);
   return names;
 }
 
@@ -78,51 +50,42 @@ std::vector<SuiteEntry> suite_entries(const std::string& name) {
   }
   const auto found = suites().find(name);
   if (found == suites().end()) {
-    throw std::invalid_argument("unknown suite '" + name + "' (expected one of " + suite_names() +
-                                ")");
+    std::string known;
+    for (const std::string& suite : suite_names()) known += (known.empty() ? "" : ", ") + suite;
+    throw std::invalid_argument("unknown suite '" + name + "' (expected one of " + known + ")");
   }
   return found->second;
 }
 
 namespace {
 
-// The first Python interpreter that can import matplotlib (Debian's own first:
-// the python3 first on PATH may be another installation without it).
-std::string plotting_python() {
-  for (const char* candidate : {"/usr/bin/python3", "python3"}) {
-    const std::string probe = std::string(candidate) + " -c 'import matplotlib' >/dev/null 2>&1";
-    if (std::system(probe.c_str()) == 0) return candidate;
-  }
-  return {};
-}
-
-bool run_plots(const std::string& script, const std::filesystem::path& source_dir,
+bool run_plots(const std::string& script, const std::filesystem::path& data_dir,
                const std::filesystem::path& runs, const std::filesystem::path& results) {
-  const std::string python = plotting_python();
+  const std::string python = plot_interpreter();
   if (python.empty()) {
-    std::fprintf(stderr, "warning: no python3 with matplotlib found; figures not made\n");
+    std::fprintf(stderr,
+                 "warning: no python3 with matplotlib was found at configure time; "
+                 "figures not made\n");
     return false;
   }
-  const std::string command = python + " '" +
-                              (source_dir / "benchmarks" / "plots" / script).string() + "' '" +
-                              runs.string() + "' '" + results.string() + "'";
-  return std::system(command.c_str()) == 0;
+  return run_program({python, (data_dir / "plots" / script).string(), runs.string(),
+                      results.string()}) == 0;
 }
 
 }  // namespace
 
-bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
+bool run_suite(const std::string& name, const std::filesystem::path& data_dir,
                const std::filesystem::path& results_dir, const std::filesystem::path& runs_dir) {
   if (name == "default") {
-    const bool validation = run_suite("validation", source_dir, results_dir, runs_dir);
-    const bool paper = run_suite("paper", source_dir, results_dir, runs_dir);
+    const bool validation = run_suite("validation", data_dir, results_dir, runs_dir);
+    const bool paper = run_suite("paper", data_dir, results_dir, runs_dir);
     return validation && paper;
   }
   const std::vector<SuiteEntry> entries = suite_entries(name);
   // Validate every scene before solving any.
   std::vector<Scene> scenes;
   for (const SuiteEntry& entry : entries) {
-    scenes.push_back(read_scene(source_dir / "benchmarks" / "scenes" / entry.scene));
+    scenes.push_back(read_scene(data_dir / "scenes" / entry.scene));
     RunOptions options;
     if (!entry.formulation.empty()) options.formulation = entry.formulation;
     apply_run_options(scenes.back(), options);
@@ -184,19 +147,19 @@ bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
   readme << "# Suite `" << name << "`\n\n"
          << "Generated by `build/bin/beamcontact suite " << name
          << " --results results --runs runs` "
-         << "(Release build) on " << machine_description() << ". Do not edit by hand.\n\n"
+         << "on " << provenance_line() << ". Do not edit by hand.\n\n"
          << table.str();
   if (any_reference) {
     readme << "\n## Computed against reference values\n\n" << references.str();
   }
   const std::filesystem::path folder = results_dir / name;
-  write_atomically(folder / "README.md", readme.str());
-  write_atomically(folder / "summary.csv", csv.str());
-  write_atomically(
-      folder / "summary.json",
-      nlohmann::json{{"suite", name}, {"machine", machine_description()}, {"runs", rows}}.dump(2) +
-          "\n");
-  if (name == "paper") run_plots("paper_figures.py", source_dir, runs_dir / name, folder);
+  write_file_atomically(folder / "README.md", readme.str());
+  write_file_atomically(folder / "summary.csv", csv.str());
+  nlohmann::json summary = provenance_json();
+  summary["suite"] = name;
+  summary["runs"] = rows;
+  write_file_atomically(folder / "summary.json", summary.dump(2) + "\n");
+  if (name == "paper") run_plots("paper_figures.py", data_dir, runs_dir / name, folder);
   return all_converged;
 }
 

@@ -15,13 +15,13 @@ struct SuiteEntry {
   std::string formulation;  ///< empty: the scene's own
 };
 
-/// "default, validation, paper, ..." for help texts.
-std::string suite_names();
+/// The suite names: "default" first, then the others.
+std::vector<std::string> suite_names();
 /// The entries of a suite; throws std::invalid_argument for an unknown name.
 std::vector<SuiteEntry> suite_entries(const std::string& name);
 
 /// Runs a suite; returns true if every run converged.
-bool run_suite(const std::string& name, const std::filesystem::path& source_dir,
+bool run_suite(const std::string& name, const std::filesystem::path& data_dir,
                const std::filesystem::path& results_dir, const std::filesystem::path& runs_dir);
 
 }  // namespace bc

@@ -27,6 +27,7 @@
 #include "beams/model_state.hpp"
 #include "beams/static_solver.hpp"
 #include "beams/system_assembly.hpp"
+#include "benchmarks/harness/provenance.hpp"
 #include "benchmarks/harness/scene.hpp"
 
 namespace bc {
@@ -60,8 +61,7 @@ void deform(DeformedModel& deformed, double displacement, double rotation) {
 }
 
 std::unique_ptr<DeformedModel> make_case1() {
-  Scene scene = read_scene(std::string(BEAMCONTACT_SOURCE_DIR) +
-                           "/benchmarks/scenes/paper/cantilever_case1.toml");
+  Scene scene = read_scene(data_directory() / "scenes" / "paper" / "cantilever_case1.toml");
   scene.contact.formulation = "none";
   auto deformed = std::make_unique<DeformedModel>();
   deformed->model = std::move(scene.model);

@@ -302,8 +302,9 @@ TEST(CliTest, BogusFormulationExitsWithTwoAndWritesNothing) {
       run_cli(sandbox, {"run", (kScenes / "validation/cantilever_tip_load.toml").string(),
                         "--formulation", "bogus", "--out", out.string()});
   EXPECT_EQ(run.exit_code, kExitBadInput) << run.err;
-  EXPECT_NE(run.err.find("cantilever_tip_load.toml"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("--formulation"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("'bogus'"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("registered: none, msms"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(sandbox.work_is_empty());
 
@@ -486,6 +487,85 @@ TEST(CliTest, ProgressLineOnlyOnATerminal) {
   const std::string quiet =
       run_cli_on_terminal(sandbox, {"run", scene.string(), "--quiet", "--out", "tty_quiet"});
   EXPECT_EQ(quiet.find("sub-step 1, t ="), std::string::npos) << quiet;
+}
+
+}  // namespace
+
+namespace {
+
+constexpr int kExitOutputFailed = 3;
+
+TEST(CliTest, UsageErrorsExitWithTwoAndWriteNothing) {
+  const Sandbox sandbox;
+  const std::string scene = (kScenes / "validation/cantilever_tip_load.toml").string();
+  const std::vector<std::vector<std::string>> usages{
+      {},                                   // no subcommand
+      {"frobnicate"},                       // unknown subcommand
+      {"run"},                              // missing scene
+      {"run", scene, "--no-such-option"},   // unknown option
+      {"run", scene, "--penalty"},          // option without its value
+      {"run", scene, "--penalty", "lots"},  // value of the wrong type
+      {"suite", "no_such_suite"},           // unknown suite
+  };
+  for (const std::vector<std::string>& args : usages) {
+    const CliRun run = run_cli(sandbox, args);
+    std::string shown;
+    for (const std::string& arg : args) shown += arg + " ";
+    EXPECT_EQ(run.exit_code, kExitBadInput) << "beamcontact " << shown << "\n" << run.err;
+    EXPECT_FALSE(run.err.empty()) << "beamcontact " << shown;
+    EXPECT_TRUE(sandbox.work_is_empty()) << "beamcontact " << shown;
+  }
+}
+
+TEST(CliTest, HelpListsTheExitCodesAndShowsDefaults) {
+  const Sandbox sandbox;
+  const CliRun help = run_cli(sandbox, {"--help"});
+  EXPECT_EQ(help.exit_code, 0) << help.err;
+  for (const char* line :
+       {"Exit codes:", "0  success", "1  a run did not converge", "2  bad input",
+        "3  an output file or folder could not be written", "4  internal error"}) {
+    EXPECT_NE(help.out.find(line), std::string::npos) << line << "\n" << help.out;
+  }
+  const CliRun suite_help = run_cli(sandbox, {"suite", "--help"});
+  EXPECT_EQ(suite_help.exit_code, 0);
+  EXPECT_NE(suite_help.out.find("=results"), std::string::npos) << suite_help.out;
+  EXPECT_NE(suite_help.out.find("=runs"), std::string::npos) << suite_help.out;
+  const CliRun run_help = run_cli(sandbox, {"run", "--help"});
+  EXPECT_NE(run_help.out.find("msms"), std::string::npos) << run_help.out;
+  const CliRun version = run_cli(sandbox, {"--version"});
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_NE(version.out.find("commit"), std::string::npos) << version.out;
+}
+
+TEST(CliTest, AnUnwritableOutputFolderExitsWithThreeAndSaysSo) {
+  const Sandbox sandbox;
+  const fs::path scene = sandbox.scene("rod", rod_scene());
+  // A regular file where the output folder should be: it cannot be created.
+  const fs::path blocker = sandbox.work() / "blocker";
+  std::ofstream(blocker) << "not a folder";
+  const CliRun run =
+      run_cli(sandbox, {"run", scene.string(), "--out", (blocker / "out").string(), "--no-vtk"});
+  EXPECT_EQ(run.exit_code, kExitOutputFailed) << run.err;
+  EXPECT_NE(run.err.find("output"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find((blocker / "out").string()), std::string::npos) << run.err;
+}
+
+TEST(CliTest, SummaryRecordsTheProgramAndTheMachine) {
+  const Sandbox sandbox;
+  const fs::path scene = sandbox.scene("rod", rod_scene());
+  const fs::path out = sandbox.work() / "out";
+  ASSERT_EQ(run_cli(sandbox, {"run", scene.string(), "--out", out.string(), "--no-vtk"}).exit_code,
+            0);
+  const nlohmann::json summary = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(summary["schema_version"], 1);
+  EXPECT_EQ(summary["program"]["name"], "beamcontact");
+  EXPECT_FALSE(summary["program"]["version"].get<std::string>().empty());
+  const std::string commit = summary["program"]["git_commit"];
+  EXPECT_TRUE(commit == "unknown" || commit.size() >= 40) << commit;
+  EXPECT_FALSE(summary["program"]["build_type"].get<std::string>().empty());
+  EXPECT_NE(summary["program"]["compiler"].get<std::string>().find("GNU"), std::string::npos);
+  EXPECT_GE(summary["machine"]["cores"].get<int>(), 1);
+  EXPECT_FALSE(summary["machine"]["cpu_model"].get<std::string>().empty());
 }
 
 }  // namespace

@@ -1,0 +1,37 @@
+# The Python interpreter the harness runs its plot script with: the first python3
+# on PATH that can import matplotlib and numpy (on Debian the python3 first on PATH
+# may be another installation without the distribution's packages). Sets
+# BEAMCONTACT_PYTHON (empty if none; searched again at the next configure) and
+# BEAMCONTACT_PYTHON_HAS_JSONSCHEMA.
+function(beamcontact_find_python)
+  if(BEAMCONTACT_PYTHON)
+    return()
+  endif()
+  set(found "")
+  set(has_jsonschema OFF)
+  string(REPLACE ":" ";" directories "$ENV{PATH}")
+  foreach(directory IN LISTS directories)
+    set(candidate "${directory}/python3")
+    if(NOT EXISTS "${candidate}")
+      continue()
+    endif()
+    execute_process(COMMAND "${candidate}" -c "import matplotlib, numpy"
+                    RESULT_VARIABLE result OUTPUT_QUIET ERROR_QUIET)
+    if(result EQUAL 0)
+      set(found "${candidate}")
+      execute_process(COMMAND "${candidate}" -c "import jsonschema"
+                      RESULT_VARIABLE schema_result OUTPUT_QUIET ERROR_QUIET)
+      if(schema_result EQUAL 0)
+        set(has_jsonschema ON)
+      endif()
+      break()
+    endif()
+  endforeach()
+  if(found)
+    message(STATUS "Python for plots and schema checks: ${found} (jsonschema: ${has_jsonschema})")
+  else()
+    message(STATUS "No python3 with matplotlib and numpy on PATH: figures will not be made")
+  endif()
+  set(BEAMCONTACT_PYTHON "${found}" CACHE FILEPATH "python3 with matplotlib and numpy" FORCE)
+  set(BEAMCONTACT_PYTHON_HAS_JSONSCHEMA ${has_jsonschema} CACHE BOOL "BEAMCONTACT_PYTHON imports jsonschema" FORCE)
+endfunction()

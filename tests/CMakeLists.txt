@@ -1,0 +1,70 @@
+# The test suites. One GoogleTest executable per file:
+#   tests/<folder>/<name>_test.cpp -> bin/<name>_test
+# ctest labels:
+#   unit         kernels, readers and writers in-process (ctest -L unit: seconds)
+#   integration  the built programs run as a user runs them, the installed package
+#   benchmark    each micro-benchmark binary once, briefly, so it cannot rot
+#   style        clang-format over the tracked sources (when clang-format is found)
+find_package(GTest REQUIRED CONFIG)
+include(GoogleTest)
+
+# Test files that run the built programs or whole scenes.
+set(BEAMCONTACT_INTEGRATION_TESTS cli_test validation_test schema_test)
+
+file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
+foreach(test_source IN LISTS TEST_SOURCES)
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE harness GTest::gtest_main GTest::gmock
+                        nlohmann_json::nlohmann_json beamcontact_flags)
+  target_compile_definitions(${test_name} PRIVATE
+    BEAMCONTACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BEAMCONTACT_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    BEAMCONTACT_TEST_PYTHON="${BEAMCONTACT_PYTHON}"
+    BEAMCONTACT_TEST_PYTHON_HAS_JSONSCHEMA=$<BOOL:${BEAMCONTACT_PYTHON_HAS_JSONSCHEMA}>)
+  if(test_name IN_LIST BEAMCONTACT_INTEGRATION_TESTS)
+    set(label integration)
+  else()
+    set(label unit)
+  endif()
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 900 LABELS ${label})
+endforeach()
+# The command-line tests run the program, so it must be built first.
+if(TARGET cli_test)
+  add_dependencies(cli_test beamcontact)
+endif()
+
+# The installed package: install into the build tree, build a small consumer
+# against it with find_package(beamcontact), run the consumer and the installed
+# program on the installed data.
+add_test(NAME package.installed_tree_consumer
+         COMMAND ${CMAKE_COMMAND}
+                 -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DCONSUMER_SOURCE=${PROJECT_SOURCE_DIR}/tests/package/consumer
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/package_test
+                 -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                 -P ${PROJECT_SOURCE_DIR}/tests/package/check_installed_package.cmake)
+set_tests_properties(package.installed_tree_consumer PROPERTIES LABELS integration TIMEOUT 900)
+# add_subdirectory(): the project configures as a sub-project of another one.
+add_test(NAME package.add_subdirectory_configures
+         COMMAND ${CMAKE_COMMAND}
+                 -DPROJECT_SOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/subproject_test
+                 -P ${PROJECT_SOURCE_DIR}/tests/package/check_add_subdirectory.cmake)
+set_tests_properties(package.add_subdirectory_configures PROPERTIES LABELS integration TIMEOUT 300)
+
+if(TARGET micro_benchmarks)
+  add_test(NAME benchmark.micro_benchmarks_run
+           COMMAND micro_benchmarks --benchmark_min_time=0.001)
+  set_tests_properties(benchmark.micro_benchmarks_run PROPERTIES LABELS benchmark TIMEOUT 600)
+endif()
+
+find_program(BEAMCONTACT_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(BEAMCONTACT_CLANG_FORMAT AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  add_test(NAME style.clang_format
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DCLANG_FORMAT=${BEAMCONTACT_CLANG_FORMAT}
+                   -P ${PROJECT_SOURCE_DIR}/tests/style/check_format.cmake)
+  set_tests_properties(style.clang_format PROPERTIES LABELS style TIMEOUT 300)
+endif()

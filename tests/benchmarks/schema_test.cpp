@@ -1,0 +1,111 @@
+// The JSON Schemas in docs/schemas/ describe what the program reads and writes:
+// every shipped scene and the README's example scene satisfy scene.schema.json,
+// a scene with an unknown key or a wrong type does not, and the summary.json of
+// real runs (with and without contact) satisfies summary.schema.json. The check
+// runs tests/support/validate_json.py with the python3 found at configure time
+// (Debian's python3-jsonschema).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "benchmarks/harness/process.hpp"
+#include "benchmarks/harness/run_scene.hpp"
+#include "benchmarks/harness/scene.hpp"
+#include "tests/test_support.hpp"
+
+namespace bc {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource(BEAMCONTACT_SOURCE_DIR);
+const fs::path kSchemas = kSource / "docs" / "schemas";
+
+// Exit code of validate_json.py on `files`; fails the test when the checker
+// cannot run at all (no python3 with jsonschema found at configure time).
+int validate(const fs::path& schema, const std::vector<fs::path>& files) {
+  if (!BEAMCONTACT_TEST_PYTHON_HAS_JSONSCHEMA) {
+    ADD_FAILURE() << "no python3 with jsonschema was found at configure time "
+                     "(Debian: apt-get install python3-jsonschema, then reconfigure)";
+    return -1;
+  }
+  std::vector<std::string> command{BEAMCONTACT_TEST_PYTHON,
+                                   (kSource / "tests" / "support" / "validate_json.py").string(),
+                                   schema.string()};
+  for (const fs::path& file : files) command.push_back(file.string());
+  return run_program(command);
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path folder = fs::path(::testing::TempDir()) / ("schema_test_" + name);
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  return folder;
+}
+
+std::vector<fs::path> shipped_scenes() {
+  std::vector<fs::path> scenes;
+  for (const auto& entry : fs::recursive_directory_iterator(kSource / "benchmarks" / "scenes")) {
+    if (entry.path().extension() == ".toml") scenes.push_back(entry.path());
+  }
+  return scenes;
+}
+
+TEST(SchemaTest, EveryShippedSceneSatisfiesTheSceneSchema) {
+  const std::vector<fs::path> scenes = shipped_scenes();
+  ASSERT_GE(scenes.size(), 10u);
+  EXPECT_EQ(validate(kSchemas / "scene.schema.json", scenes), 0);
+}
+
+TEST(SchemaTest, TheReadmeExampleSatisfiesTheSceneSchema) {
+  const std::string readme = read_text(kSource / "benchmarks" / "scenes" / "README.md");
+  const std::size_t begin = readme.find("```toml\n");
+  const std::size_t end = readme.find("```", begin + 8);
+  ASSERT_NE(begin, std::string::npos);
+  const fs::path file = scratch("readme") / "example.toml";
+  std::ofstream(file) << readme.substr(begin + 8, end - begin - 8);
+  EXPECT_EQ(validate(kSchemas / "scene.schema.json", {file}), 0);
+}
+
+TEST(SchemaTest, TheSceneSchemaRejectsUnknownKeysAndWrongTypes) {
+  const std::string valid = read_text(scene_path("validation/cantilever_tip_load.toml"));
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = valid;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? text : text.replace(at, from.size(), to);
+  };
+  const fs::path folder = scratch("invalid");
+  std::ofstream(folder / "unknown_key.toml") << with("substeps = ", "sub_steps = ");
+  std::ofstream(folder / "wrong_type.toml") << with("elements = ", "elements = \"many\" # ");
+  EXPECT_EQ(validate(kSchemas / "scene.schema.json", {folder / "unknown_key.toml"}), 1);
+  EXPECT_EQ(validate(kSchemas / "scene.schema.json", {folder / "wrong_type.toml"}), 1);
+}
+
+TEST(SchemaTest, SummariesOfRealRunsSatisfyTheSummarySchema) {
+  const fs::path folder = scratch("summaries");
+  std::vector<fs::path> summaries;
+  for (const char* scene_file :
+       {"validation/cantilever_tip_load.toml", "validation/crossing_cantilevers_circular.toml"}) {
+    RunOptions options;
+    options.output_dir = folder / fs::path(scene_file).stem();
+    options.progress = false;
+    options.vtk = false;
+    const RunOutcome outcome = run_scene(read_scene(scene_path(scene_file)), options);
+    ASSERT_TRUE(outcome.solve.converged) << scene_file;
+    summaries.push_back(options.output_dir / "summary.json");
+  }
+  EXPECT_EQ(validate(kSchemas / "summary.schema.json", summaries), 0);
+}
+
+TEST(SchemaTest, TheSummarySchemaRejectsAMissingProvenance) {
+  const fs::path file = scratch("bad_summary") / "summary.json";
+  std::ofstream(file) << R"({"schema_version": 1, "scene": "x"})";
+  EXPECT_EQ(validate(kSchemas / "summary.schema.json", {file}), 1);
+}
+
+}  // namespace
+}  // namespace bc

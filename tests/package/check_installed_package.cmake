@@ -1,0 +1,44 @@
+# ctest package.installed_tree_consumer: install the build into WORK_DIR/install,
+# build tests/package/consumer against it with find_package(beamcontact), run the
+# consumer, and run the installed program on its installed data (scenes, suites).
+#   cmake -DBUILD_DIR=... -DCONSUMER_SOURCE=... -DWORK_DIR=... -DBUILD_TYPE=... -P this
+function(run_step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${result}):\n${output}")
+  endif()
+  message(STATUS "${what}: ok")
+  set(step_output "${output}" PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE "${WORK_DIR}")
+set(prefix "${WORK_DIR}/install")
+run_step("install" ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+foreach(installed
+    bin/beamcontact
+    include/beamcontact/beams/model.hpp
+    include/beamcontact/formulations/contact_formulation.hpp
+    include/beamcontact/benchmarks/harness/scene.hpp
+    lib/cmake/beamcontact/beamcontactConfig.cmake
+    share/beamcontact/scenes/paper/cantilever_case1.toml
+    share/beamcontact/schemas/summary.schema.json)
+  if(NOT EXISTS "${prefix}/${installed}")
+    message(FATAL_ERROR "not installed: ${installed}")
+  endif()
+endforeach()
+
+run_step("configure the consumer" ${CMAKE_COMMAND} -S "${CONSUMER_SOURCE}" -B "${WORK_DIR}/consumer"
+         -G Ninja -DCMAKE_BUILD_TYPE=${BUILD_TYPE} "-DCMAKE_PREFIX_PATH=${prefix}")
+run_step("build the consumer" ${CMAKE_COMMAND} --build "${WORK_DIR}/consumer")
+run_step("run the consumer" "${WORK_DIR}/consumer/beamcontact_consumer")
+message(STATUS "${step_output}")
+
+# The installed program finds the installed data: `check` a shipped scene by its
+# installed path, and a suite by name (it must not need the source tree).
+run_step("installed beamcontact check"
+         "${prefix}/bin/beamcontact" check "${prefix}/share/beamcontact/scenes/paper/cantilever_case1.toml")
+run_step("installed beamcontact suite"
+         "${prefix}/bin/beamcontact" suite validation --results "${WORK_DIR}/results" --runs "${WORK_DIR}/runs")
+if(NOT EXISTS "${WORK_DIR}/results/validation/README.md")
+  message(FATAL_ERROR "the installed suite wrote no results/validation/README.md")
+endif()
