@@ -1,20 +1,21 @@
 // Geometrically exact beam element: stress-free initial history, internal forces,
-// exact consistent tangent and commit of a sub-step (formulation.md §2; the
-// kinematics are written out in beam_element.hpp).
+// exact consistent tangent and commit of a sub-step (docs/formulation.md §2: initial
+// history (2.13), derivatives (2.10)–(2.12), commit (2.14); the kinematics are
+// written out in beam_element.hpp).
 //
 // Every Gauss point works on the generalized strains z = (x', α, α') (9 values):
-//   1. η(x', α) = Q⁰ᵀ Q(α)ᵀ x' − e3 − η_free,  κ(α, α') = κ⁰ + Q⁰ᵀ Ξ(α)ᵀ α'.
-//   2. B_z = ∂(η, κ)/∂z, with (Ξᵀ = h (I − ½ skew α), ∇h = −½ h² α)
+//   1. η(x', α) = Q⁰ᵀ Q(α)ᵀ x' − e3 − η_free,  κ(α, α') = κ⁰ + Q⁰ᵀ Ξ(α)ᵀ α'  (2.6), (2.7).
+//   2. B_z = ∂(η, κ)/∂z, (2.10), with (Ξᵀ = h (I − ½ skew α), ∇h = −½ h² α)
 //        ∂η/∂x' = Qᵀ,   ∂η/∂α = Q⁰ᵀ skew(Q(α)ᵀ x') Ξ(α)ᵀ,
 //        ∂κ/∂α' = Q⁰ᵀ Ξᵀ,  ∂κ/∂α = Q⁰ᵀ [ (α' − ½ α×α') ∇hᵀ + ½ h skew(α') ].
-//   3. With ñ = Q⁰ n and m̃ = Q⁰ m held fixed, the geometric (stress) terms are the
+//   3. With ñ = Q⁰ n and m̃ = Q⁰ m held fixed, the geometric (stress) terms (2.12) are the
 //      second derivatives of  n·η = x'·Q(α) ñ + const  and  m·κ = h(α) s + const,
 //      s = m̃·α' − ½ α·(α'×m̃):
 //        ∂²/∂x'∂α  = −skew(Q(α) ñ) Ξ                    (rotated_vector_jacobian)
 //        ∂²/∂α²    = rotated_vector_hessian(α, ñ, x') + s ∇²h + ∇h ∇ₐsᵀ + ∇ₐs ∇hᵀ
 //        ∂²/∂α'∂α  = ∇ₐ's ∇hᵀ − ½ h skew(m̃)
 //      with ∇ₐs = −½ α'×m̃, ∇ₐ's = m̃ + ½ α×m̃, ∇²h = −½ h² I + ½ h³ α αᵀ.
-//   4. z depends linearly on the element DOFs: x' = Σ N_i' x_i, α = Σ N_i α_i,
+//   4. z depends linearly on the element DOFs (2.4): x' = Σ N_i' x_i, α = Σ N_i α_i,
 //      α' = Σ N_i' α_i, so the nodal blocks follow from the 3×3 blocks of
 //      ∂²W/∂z² = B_zᵀ C B_z + (geometric terms) by the shape-function weights.
 #include "beams/beam_element.hpp"

@@ -1,16 +1,18 @@
-// Geometrically exact 3-D beam element (Simo–Reissner kinematics, formulation.md §2),
+// Geometrically exact 3-D beam element (Simo–Reissner kinematics, docs/formulation.md §2),
 // updated-Lagrangian with incremental Rodrigues vectors interpolated along the element.
 //
-// At a Gauss point, with shape functions N_i(ξ), N_i' = dN_i/ds (reference arc length s):
+// At a Gauss point, with shape functions N_i(ξ), N_i' = dN_i/ds (reference arc length s),
+// docs/formulation.md (2.3)–(2.9):
 //   x' = Σ N_i' x_i,  α = Σ N_i α_i,  α' = Σ N_i' α_i,  Q = Q(α) Q⁰_gp
 //   η  = Qᵀ x' − e3 − η_free               (axial/shear strain, material frame)
 //   κ  = κ⁰_gp + Q⁰_gpᵀ Ξ(α)ᵀ α'           (curvature, material frame; Qᵀ Q' = skew κ)
 //   n  = diag(G A_s1, G A_s2, E A) η,   m = diag(E I1, E I2, G J) κ
 //   Π  = Σ_gp w_gp J_gp ½ (ηᵀ n + κᵀ m)
 // The residual is ∂Π/∂d and the tangent ∂²Π/∂d² (symmetric) with d = [u_i, α_i]
-// per node. η_free is η of the stress-free reference configuration (zero for
-// straight beams). Reduced integration: 1 Gauss point (linear), 2 (quadratic).
-// Kernels are fixed-size and allocation-free.
+// per node, (2.10)–(2.12). η_free is η of the stress-free reference configuration
+// (zero for straight beams), set with the initial history (2.13); a converged
+// sub-step is committed by (2.14). Reduced integration: 1 Gauss point (linear),
+// 2 (quadratic). Kernels are fixed-size and allocation-free.
 #pragma once
 
 #include <array>
@@ -55,7 +57,7 @@ struct BeamElementResult {
 };
 
 /// Initial (stress-free) history of an element from its reference node positions
-/// and rotations, in element node order (ends first, then the middle node).
+/// and rotations, in element node order (ends first, then the middle node); (2.13).
 template <int NumNodes>
 BeamElementState initial_beam_element_state(const std::array<Vec3, NumNodes>& positions,
                                             const std::array<Mat3, NumNodes>& rotations);
@@ -71,7 +73,7 @@ void beam_element_forces(const BeamElementState& state, const SectionStiffness& 
                          const std::array<Vec3, NumNodes>& alphas, bool with_tangent,
                          BeamElementResult<NumNodes>& result);
 
-/// Commit a converged sub-step into the history: Q⁰_gp ← Q(α_gp) Q⁰_gp, κ⁰_gp ← κ.
+/// Commit a converged sub-step into the history: Q⁰_gp ← Q(α_gp) Q⁰_gp, κ⁰_gp ← κ (2.14).
 template <int NumNodes>
 void commit_beam_element_state(BeamElementState& state, const std::array<Vec3, NumNodes>& alphas);
 

@@ -5,8 +5,8 @@
 // nodes[0] = end e, nodes[1] = end e+1, nodes[2] = its middle node.
 // Reference rotation of a node: columns [e1, e2, e3] with e3 the unit tangent of
 // the centerline, e2 the section's b semi-axis direction, e1 = e2 × e3
-// (formulation.md §1–2: Q₀ maps the section plane e1, e2 into the reference
-// configuration, the beam axis on e3).
+// (docs/formulation.md (2.1), (1.7): Q₀ maps the section plane e1, e2 into the
+// reference configuration, the beam axis on e3).
 #include "beams/model.hpp"
 
 #include <algorithm>

@@ -1,11 +1,13 @@
 // The finite-element model of a set of beams: nodes, elements, sections,
 // materials, supports, load steps and monitored nodes, and the state of a solve
-// in the updated-Lagrangian form of formulation.md §1.
+// in the updated-Lagrangian form of docs/formulation.md (1.7).
 //
-// Degrees of freedom: 6 per node, global index 6·node + k with
+// Degrees of freedom (docs/formulation.md (2.2)): 6 per node, global index 6·node + k with
 //   k = 0,1,2: displacement increment u of the step (global x, y, z) [m]
 //   k = 3,4,5: incremental Rodrigues vector α of the step (global components).
-// Current configuration: x = x⁰ + u, Q = Q(α) Q⁰ (x⁰, Q⁰: last converged).
+// Current configuration: x = x⁰ + u, Q = Q(α) Q⁰ (x⁰, Q⁰: last converged; (1.7)).
+// Load steps: increments applied linearly over their step, (2.20); prescribed
+// rotations about a fixed global axis, (2.21); fixed-axis moments, (2.22).
 //
 // Element node order: nodes[0] and nodes[1] are the two end nodes, nodes[2] the
 // middle node of a quadratic element. Node rotations map the section frame
@@ -101,7 +103,9 @@ struct LoadStep {
 
 struct SolverSettings {
   double residual_tolerance = 1e-6;    ///< L-error bound [N], absolute floor
-  double relative_tolerance = 1e-10;   ///< L-error relative to the largest force seen
+  double relative_tolerance = 1e-10;   ///< L-error bound relative to the max-norm of the
+                                       ///< current iteration's residual over all DOFs,
+                                       ///< reactions included (docs/formulation.md (2.24))
   double increment_tolerance = 1e-10;  ///< D-error bound [m or rad]
   int max_iterations = 25;
   int easy_iterations = 4;  ///< a sub-step converged in ≤ this many lets the next grow ×2

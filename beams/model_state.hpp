@@ -1,7 +1,9 @@
-// State of a static solve in updated-Lagrangian form (formulation.md §1):
+// State of a static solve in updated-Lagrangian form (docs/formulation.md (1.7)):
 // converged node positions x⁰ and rotations Q⁰, the unknowns of the current
 // sub-step (displacement increment u and incremental Rodrigues vector α per
-// node, stacked 6 per node as in model.hpp), and the element histories.
+// node, stacked 6 per node as in model.hpp), the unwrapped total rotation of
+// each node (1.9), and the element histories. Commit of a converged sub-step:
+// (1.7) for the nodes, (2.14) for the Gauss points.
 #pragma once
 
 #include <vector>

@@ -1,11 +1,12 @@
-// Finite rotations by Rodrigues parameters (formulation.md §1).
+// Finite rotations by Rodrigues parameters (docs/formulation.md §1, (1.1)–(1.7)).
 //
 // The Rodrigues vector α = 2 tan(φ/2) e describes a rotation of angle φ about the
-// unit axis e. With h(α) = 4 / (4 + α·α):
-//   Q(α) = I + h (skew(α) + ½ skew(α)²)        rotation tensor, no trigonometry
-//   Ξ(α) = h (I + ½ skew(α))                    spatial spin ω = Ξ(α) α̇
-// and δ(Q(α) v) = −skew(Q(α) v) Ξ(α) δα. Useful identity: Q(α)ᵀ Ξ(α) = Ξ(α)ᵀ.
-// The updated-Lagrangian update of a node is Q = Q(α) Q⁰.
+// unit axis e. With h(α) = 4 / (4 + α·α) (1.1):
+//   Q(α) = I + h (skew(α) + ½ skew(α)²)        rotation tensor, no trigonometry (1.2)
+//   Ξ(α) = h (I + ½ skew(α))                    spatial spin ω = Ξ(α) α̇        (1.3)
+// and δ(Q(α) v) = −skew(Q(α) v) Ξ(α) δα (1.4). Useful identity: Q(α)ᵀ Ξ(α) = Ξ(α)ᵀ
+// (1.3). Second derivative of w·Q(α)v: (1.5); inverse maps α(R), φ e(R): (1.6).
+// The updated-Lagrangian update of a node is Q = Q(α) Q⁰ (1.7).
 //
 // All functions are inline, allocation-free, fixed-size Eigen. Angles in radians.
 #pragma once

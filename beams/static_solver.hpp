@@ -1,16 +1,19 @@
-// Static, geometrically nonlinear solve of a model (formulation.md §2): load steps
-// split into sub-steps, full Newton–Raphson on the free DOFs, automatic bisection
-// of a failed sub-step down to a minimum size and growth after easy ones.
+// Static, geometrically nonlinear solve of a model (docs/formulation.md (2.19)–(2.27)):
+// load steps split into sub-steps (2.20)–(2.22), full Newton–Raphson on the free DOFs
+// (2.19), automatic bisection of a failed sub-step down to a minimum size and growth
+// after easy ones (2.26), reactions at the supports (2.27).
 //
-// Convergence per iteration, as in the paper's appendix:
+// Convergence per iteration, as in the paper's appendix (2.23):
 //   L-error = max-norm of the residual on the free DOFs [N, N m]
 //   D-error = max-norm of the DOF increment of the iteration [m, rad]
-// A sub-step converges when L-error ≤ tol and D-error ≤ increment_tolerance ·
-// model size, or when L-error ≤ 1e-3 tol, where tol = max(residual_tolerance,
-// relative_tolerance · largest residual entry including reactions, 16 ε E A X / h:
-// the round-off level of the element forces, with E A the largest section
-// stiffness, X the model size and h the shortest element). A sub-step fails on NaN/Inf, on the
-// iteration cap, on a failed force contribution or on a singular tangent.
+// A sub-step converges (test (2.25)) when L-error ≤ tol and D-error ≤
+// increment_tolerance · model size, or when L-error ≤ 1e-3 tol, where the tolerance
+// (2.24) is tol = max(residual_tolerance, relative_tolerance · largest residual entry
+// of the current iteration including reactions, 16 ε E A X / h: the round-off level
+// of the element forces, with E A the largest section stiffness, X the model size and
+// h the shortest element). A sub-step fails on NaN/Inf, on the iteration cap, on a
+// failed force contribution, on a singular tangent or on a rotation step above 0.9π
+// (1.8).
 #pragma once
 
 #include <functional>

@@ -1,5 +1,6 @@
 // Superelliptical cross-section: boundary curve and section constants
-// (formulation.md §2–3). See superellipse_section.hpp for the formulas.
+// (docs/formulation.md (3.1)–(3.5), (2.15)–(2.18)). See superellipse_section.hpp for the
+// formulas.
 #include "beams/superellipse_section.hpp"
 
 #include <Eigen/Sparse>

@@ -1,15 +1,17 @@
-// Superelliptical beam cross-section |x/a|ⁿ + |y/b|ⁿ = 1, n ≥ 2 (formulation.md §2–3).
+// Superelliptical beam cross-section |x/a|ⁿ + |y/b|ⁿ = 1, n ≥ 2: boundary curve
+// (docs/formulation.md (3.1)–(3.5)) and section constants ((2.15)–(2.18)).
 //
-// Boundary curve, parameterized by the polar angle θ (periodic on [0, 2π)):
+// Boundary curve, parameterized by the polar angle θ (periodic on [0, 2π)), (3.2):
 //   ρ(θ) = (|cos θ|ⁿ + |sin θ|ⁿ)^(−1/n)
 //   c(θ) = ρ(θ) [a cos θ, b sin θ, 0]ᵀ         in the section frame (local e1, e2; axis e3)
-// with closed-form derivatives ρ', ρ'', ρ''' and c', c'', c'''. ρ' and ρ'' are bounded
-// for n ≥ 2 and exact at θ = kπ/2 where |cos| or |sin| vanishes. ρ''' contains
-// sgn|t|ⁿ⁻³ (t = θ − kπ/2): unbounded near kπ/2 for 2 < n < 3, a jump for n = 3,
-// continuous for n > 3; where cos θ or sin θ is exactly zero it is returned as 0,
-// the symmetric value (ρ is even about every kπ/2).
+// with closed-form derivatives ρ', ρ'', ρ''' and c', c'', c''' ((3.3), (3.4)), and the
+// bounding radius (3.5). ρ' and ρ'' are bounded for n ≥ 2 and exact at θ = kπ/2
+// where |cos| or |sin| vanishes. ρ''' contains sgn|t|ⁿ⁻³ (t = θ − kπ/2): unbounded
+// near kπ/2 for 2 < n < 3, a jump for n = 3, continuous for n > 3; where cos θ or
+// sin θ is exactly zero it is returned as 0, the symmetric value (ρ is even about
+// every kπ/2).
 //
-// Section constants (SI units, m², m⁴):
+// Section constants (SI units, m², m⁴), (2.15)–(2.18):
 //   A  = 4ab Γ(1/n)² / (n² Γ(1 + 2/n))
 //   I1 = ∫ y² dA = 4ab³ Γ(1/n) Γ(3/n) / (n² Γ(1 + 4/n))     (bending about e1)
 //   I2 = ∫ x² dA = 4a³b Γ(3/n) Γ(1/n) / (n² Γ(1 + 4/n))     (bending about e2)

@@ -1,11 +1,14 @@
 // The one interface through which every beam-to-beam contact formulation
 // (msms, point_to_point, line_to_line, node_to_surface) enters the solver, and
-// the per-contact report each of them produces (design.md, formulation.md §6).
+// the per-contact report each of them produces (docs/architecture.md "The contact
+// interface today").
 //
 // A formulation receives candidate element pairs from the broad phase, owns the
 // per-pair history (last converged convective coordinates, active flag), and
 // adds residual and tangent blocks of its active pairs. History is committed
-// with a converged sub-step and rolled back on bisection.
+// with a converged sub-step and rolled back on bisection (contact management:
+// docs/formulation.md §6). The local statuses are those of docs/formulation.md §4
+// ("Classification"); a pair acts by (4.18).
 #pragma once
 
 #include <array>
@@ -20,10 +23,12 @@
 
 namespace bc {
 
-/// Outcome of one local (closest-point) problem. Every outcome is reported.
+/// Outcome of one local (closest-point) problem (docs/formulation.md §4, "Classification").
+/// Every outcome is reported.
 enum class LocalStatus {
   converged,            ///< a proper contact point
-  outside_element,      ///< ζ outside [−1, 1]: belongs to a neighbouring pair
+  outside_element,      ///< ζ beyond the element (and its possible-neighbour band, (6.5)):
+                        ///< belongs to a neighbouring pair
   intersection_root,    ///< g = 0 spurious root on an intersection curve
   near_parallel,        ///< H singular or near-singular: the point is not unique
   not_converged,        ///< iteration cap reached or non-finite values

@@ -1,26 +1,28 @@
-// Contact management shared by every element-pair formulation (design.md, issue
-// "contact management"): the FCL broad phase, the per-pair history committed with
-// a converged sub-step and rolled back on bisection, assembly of the pair blocks,
-// the reports and the statistics. A formulation only supplies evaluate_pair():
+// Contact management shared by every element-pair formulation (docs/formulation.md §6,
+// (6.1)–(6.8); interface: docs/architecture.md "The contact interface today"): the FCL
+// broad phase, the per-pair history committed with a converged sub-step and rolled
+// back on bisection, assembly of the pair blocks, the reports and the statistics. A
+// formulation only supplies evaluate_pair():
 // (pair geometry, history) → (status, residual, tangent, contact points).
 //
-// Broad phase: updated at the start of every sub-step attempt, and again inside
-// the Newton iterations only when a node moved more than margin/2 since the last
-// update (broad_phase.hpp explains why that keeps the candidate list complete).
+// Broad phase ((6.1)–(6.4)): updated at the start of every sub-step attempt, and again
+// inside the Newton iterations only when a node moved more than margin/2 since the
+// last update ((6.3); broad_phase.hpp explains why that keeps the candidate list
+// complete).
 //
 // Contacts sliding across element ends: history coordinates follow the layout
 // [ζ_A, θ_A, ζ_B, θ_B] (ζ ∈ [−1, 1] inside the element). A formulation may report
 // a contact slightly beyond an element end (|ζ| ≤ 1 + tolerance, the paper's
-// "possible neighbour"). When a pair that was in contact reports its point beyond
-// an end (or outside_element), the manager hands the history to the neighbouring
-// pair beyond that end (ζ shifted by ∓2, penetrating kept) unless that pair has a
-// contact of its own, and evaluates it in the same pass (again, if it came earlier
-// in the candidate list), so no Newton iteration sees the contact vanish. Then,
-// among neighbouring pairs whose points coincide, exactly one is kept: one whose
-// point is inside its elements, else the one overshooting least (a convex element
-// end); between equals, the pair that carried the contact before keeps it (so the
-// choice does not flip between iterations), else the deeper. So a contact is
-// neither lost nor counted twice.
+// "possible neighbour", (6.5)). When a pair that was in contact reports its point
+// beyond an end (or outside_element), the manager hands the history to the
+// neighbouring pair beyond that end (ζ shifted by ∓2, penetrating kept; (6.6)) unless
+// that pair has a contact of its own, and evaluates it in the same pass (again, if it
+// came earlier in the candidate list), so no Newton iteration sees the contact vanish.
+// Then, among neighbouring pairs whose points coincide, exactly one is kept ((6.7),
+// (6.8)): one whose point is inside its elements, else the one overshooting least (a
+// convex element end); between equals, the pair that carried the contact before
+// keeps it (so the choice does not flip between iterations), else the deeper. So a
+// contact is neither lost nor counted twice.
 #pragma once
 
 #include <array>
@@ -130,7 +132,7 @@ class ElementPairContact : public ContactFormulation {
   PairEvaluation evaluation_;
 };
 
-/// Default broad-phase margin of a model: the largest section bounding radius.
+/// Default broad-phase margin of a model: the largest section bounding radius (6.4).
 double default_contact_margin(const Model& model);
 
 }  // namespace bc

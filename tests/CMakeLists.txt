@@ -9,7 +9,7 @@ find_package(GTest REQUIRED CONFIG)
 include(GoogleTest)
 
 # Test files that run the built programs or whole scenes.
-set(BEAMCONTACT_INTEGRATION_TESTS cli_test validation_test schema_test)
+set(BEAMCONTACT_INTEGRATION_TESTS cli_test validation_test schema_test paper_regression_test)
 
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
 foreach(test_source IN LISTS TEST_SOURCES)

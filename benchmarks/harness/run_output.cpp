@@ -124,7 +124,7 @@ std::string join_csv(const std::string& header, const std::vector<std::string>& 
   return out;
 }
 
-/// Surface points Γ(ζ_j, θ_i) of every element in VTU order (formulation.md §3):
+/// Surface points Γ(ζ_j, θ_i) of every element in VTU order (docs/formulation.md (3.6)):
 /// x(ζ) = N1 x_A + N2 x_B, Q(ζ) = N1 Q_A + N2 Q_B, Γ = x(ζ) + Q(ζ) c(θ).
 std::vector<Vec3> surface_points(const Model& model, const OutputSettings& output,
                                  const std::vector<Vec3>& positions,
@@ -513,7 +513,7 @@ bool RunRecorder::write_vtu(const Snapshot& snapshot) {
   out += "</DataArray>\n</Points>\n";
 
   // Quads (j, i) → (j, i+1) → (j+1, i+1) → (j+1, i): first edge along θ, last along ζ,
-  // so the right-hand normal (Γ,θ × Γ,ζ) points outward (formulation.md §3).
+  // so the right-hand normal (Γ,θ × Γ,ζ) points outward (docs/formulation.md (3.8)).
   out += "<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
   for (std::size_t e = 0; e < model.elements.size(); ++e) {
     const long base = static_cast<long>(e) * stations * around;

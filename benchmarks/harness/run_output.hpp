@@ -1,7 +1,7 @@
 // The run recorder: writes what one solve of a scene produced into an output
-// directory (design.md, "recorder"): the Newton log, the sub-step table, the
-// monitored nodes, the active contacts, a summary, and VTK files of the beam
-// surfaces (formulation.md §3) for ParaView.
+// directory (docs/architecture.md "The data's way through a run", "recorder"): the
+// Newton log, the sub-step table, the monitored nodes, the active contacts, a
+// summary, and VTK files of the beam surfaces (docs/formulation.md (3.6)) for ParaView.
 //
 // Files written in `output_dir` (created by the constructor):
 //   summary.json   (schema: docs/schemas/summary.schema.json) schema_version,

@@ -1,6 +1,6 @@
 // Micro-benchmarks of the beam element kernel (beams/beam_element.hpp,
-// formulation.md §2): beam_element_forces of one 2-node and one 3-node element
-// at a fixed deformed state, residual only and residual + tangent.
+// docs/formulation.md (2.9)–(2.12)): beam_element_forces of one 2-node and one 3-node
+// element at a fixed deformed state, residual only and residual + tangent.
 #include <benchmark/benchmark.h>
 
 #include <array>

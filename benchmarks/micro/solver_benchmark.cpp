@@ -1,6 +1,6 @@
-// Micro-benchmarks of one Newton iteration of the static solver
-// (beams/static_solver.hpp, formulation.md §2) without contact, split into its
-// two phases:
+// Micro-benchmarks of one Newton iteration K Δ = −R of the static solver
+// (beams/static_solver.hpp, docs/formulation.md (2.19); the solver: (2.19)–(2.27))
+// without contact, split into its two phases:
 //   assembly      bc::assemble_beams into a SystemAssembly with the tangent, then
 //                 the sparse matrix built from the triplets;
 //   linear solve  bc::SymmetricLinearSolver factorize + solve of the tangent reduced

@@ -1,4 +1,5 @@
-// Element surface Γ(ζ, θ) and its derivatives (formulation.md §3); see beam_surface.hpp.
+// Element surface Γ(ζ, θ) and its derivatives (docs/formulation.md (3.6)–(3.11)); see
+// beam_surface.hpp.
 #include "formulations/msms/beam_surface.hpp"
 
 #include <cmath>

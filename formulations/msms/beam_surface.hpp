@@ -1,6 +1,7 @@
-// External surface of one beam element for the MS-MS contact (formulation.md §3).
+// External surface of one beam element for the MS-MS contact (docs/formulation.md
+// (3.6)–(3.11)).
 //
-// Only the two end nodes of the element are used (also for 3-node elements):
+// Only the two end nodes of the element are used (also for 3-node elements), (3.6):
 //   N1 = (1 − ζ)/2,  N2 = (1 + ζ)/2,  R_i = Q(α_i) Q⁰_i   (current node rotations)
 //   Γ(ζ, θ) = N1 x_1 + N2 x_2 + (N1 R_1 + N2 R_2) c(θ)
 // with the superelliptical section boundary c(θ) (beams/superellipse_section.hpp).
@@ -9,15 +10,15 @@
 //
 // Element DOFs d_e = [u_1, α_1, u_2, α_2] (12): u_i the displacement increment
 // (x_i = x⁰_i + u_i), α_i the incremental Rodrigues vector of node i. Provided:
-//   * Γ, Γ,ζ, Γ,θ and the second convective derivatives Γ,ζθ, Γ,θθ (Γ,ζζ = 0);
-//   * ∂Γ/∂d_e (3×12):  u_i block N_i I,  α_i block N_i ∂(Q(α_i) v_i)/∂α_i with
+//   * Γ, Γ,ζ, Γ,θ and the second convective derivatives Γ,ζθ, Γ,θθ (Γ,ζζ = 0), (3.7);
+//   * ∂Γ/∂d_e (3×12), (3.9):  u_i block N_i I,  α_i block N_i ∂(Q(α_i) v_i)/∂α_i with
 //     v_i = Q⁰_i c(θ), i.e. −N_i skew(R_i c) Ξ(α_i) (the rotated_vector_jacobian
 //     formula, evaluated with R_i and Ξ(α_i) cached at construction);
-//   * ∂²(w·Γ)/∂d_e² (12×12) for a fixed vector w: only the α_i α_i blocks,
+//   * ∂²(w·Γ)/∂d_e² (12×12) for a fixed vector w, (3.10): only the α_i α_i blocks,
 //     N_i rotated_vector_hessian(α_i, v_i, w);
-//   * ∂²(w·Γ)/∂c∂d_e (2×12), rows ζ and θ: row ζ = wᵀ ∂(∂Γ/∂d_e)/∂ζ
+//   * ∂²(w·Γ)/∂c∂d_e (2×12), rows ζ and θ, (3.11): row ζ = wᵀ ∂(∂Γ/∂d_e)/∂ζ
 //     (N_i' = ∓½), row θ = wᵀ ∂Γ/∂d_e with c(θ) replaced by c'(θ);
-//   * the outward unit normal (Γ,θ × Γ,ζ)/|Γ,θ × Γ,ζ|: outward from the axis
+//   * the outward unit normal (Γ,θ × Γ,ζ)/|Γ,θ × Γ,ζ| (3.8): outward from the axis
 //     when θ turns counter-clockwise about the section's local e3 and the element
 //     runs from node 1 to node 2 along e3 (checked in beam_surface_test).
 // Units: positions in m, α dimensionless, θ in rad, ζ dimensionless.

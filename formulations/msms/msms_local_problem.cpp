@@ -1,5 +1,5 @@
-// MS-MS local problem (formulation.md §4); the algorithm is described in
-// msms_local_problem.hpp.
+// MS-MS local problem (docs/formulation.md §4, (4.1)–(4.18)); the algorithm is
+// described in msms_local_problem.hpp.
 #include "formulations/msms/msms_local_problem.hpp"
 
 #include <algorithm>

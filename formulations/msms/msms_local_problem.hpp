@@ -1,24 +1,25 @@
-// MS-MS local problem: the contact points of two element surfaces (formulation.md §4).
+// MS-MS local problem: the contact points of two element surfaces (docs/formulation.md
+// §4, (4.1)–(4.18)).
 //
-// Unknowns c = [ζ_A, θ_A, ζ_B, θ_B] at fixed element DOFs:
+// Unknowns c = [ζ_A, θ_A, ζ_B, θ_B] at fixed element DOFs, (4.1)–(4.4):
 //   g = Γ_A(ζ_A, θ_A) − Γ_B(ζ_B, θ_B),   f = ½ g·g
 //   r = ∂f/∂c = Gᵀ g,   G = [Γ_A,ζ  Γ_A,θ  −Γ_B,ζ  −Γ_B,θ]                     (3×4)
 //   H = ∂²f/∂c² = Gᵀ G + Σ_k g_k ∂²g_k/∂c²                                      (4×4)
-// At a solution: n_A = outward normal of A at c_A, signed gap s = −g·n_A,
+// At a solution (4.5): n_A = outward normal of A at c_A, signed gap s = −g·n_A,
 // `normal` = unit vector with g = s · normal (= g/|g| when apart): it points from
 // B towards A, i.e. along the contact force on A.
 //
-// Scaling. ℓ = largest semi-axis of the two sections ("section size"). All
+// Scaling (4.6). ℓ = largest semi-axis of the two sections ("section size"). All
 // Newton systems are solved in column-scaled form: D = diag(1/|∂g/∂c_i|), so the
 // scaled residual D r = [g·t̂_i] has units of length and D H D is dimensionless.
-// Convergence: max_i |g·t̂_i| ≤ tolerance·ℓ (plus a round-off floor of
+// Convergence (4.7): max_i |g·t̂_i| ≤ tolerance·ℓ (plus a round-off floor of
 // 64 ε (|Γ_A| + |Γ_B|)).
 //
-// Root selection (what is implemented):
+// Root selection (what is implemented; docs/formulation.md §4 "Root selection"):
 //  1. was_penetrating == false → safeguarded minimization of f from `start`:
 //     Newton steps on D H D, shifted by (−λ_min + 1e-3·λ_max) when the Cholesky
-//     factorization fails (indefinite H), each step scaled so |Δζ| ≤ 0.5 and
-//     |Δθ| ≤ 0.5 rad, then an Armijo backtracking line search on f (if it fails
+//     factorization fails (indefinite H; (4.9)), each step scaled so |Δζ| ≤ 0.5 and
+//     |Δθ| ≤ 0.5 rad (4.8), then an Armijo backtracking line search on f (4.10) (if it fails
 //     with H positive definite, the full step is taken when it reduces the scaled
 //     residual: next to the minimum the decrease of f is below round-off). It reaches a
 //     minimum (the separated contact; the distant saddle of flat faces is avoided
@@ -28,30 +29,31 @@
 //     eigenvector of the most negative eigenvalue. If |g| drops below
 //     intersection_tolerance·ℓ the surfaces intersect (f → 0 on an intersection
 //     curve): go to 2b. So does an iterate (after the first) that is already a
-//     penetration (s < 0, n_A·n_B < 0, Γ_B inside A's section): the minimization would
+//     penetration (s < 0, n_A·n_B < 0, Γ_B inside A's section; (4.11)): the minimization would
 //     only slide into the intersection curve, slowly for nearly tangent surfaces.
 //  2. A penetrating pair: the wanted root is a saddle of f.
 //     a. was_penetrating == true → Newton on r (unshifted H, same step bound, no
 //        line search) from `start` (continuation from the last converged point).
 //        If it ends on g ≈ 0 or does not converge → 2b.
-//     b. "Normal-alignment" system (works from scratch, no history): solve
+//     b. "Normal-alignment" system (works from scratch, no history; (4.12)–(4.14)): solve
 //          e(c) = [Γ_A,ζ·n_B, Γ_A,θ·n_B, g·Γ_B,ζ, g·Γ_B,θ] = 0
 //        by Newton with backtracking on ½|S e|² (S: fixed scaling per iteration).
 //        Its roots are exactly the critical points of f with n_A ∥ n_B and g ∥ n_B;
 //        points of an intersection curve (g = 0, normals not parallel) are NOT
 //        roots, so it cannot slide into them. Tried from `start`, then from
-//        msms_initial_guess; the root found is polished by Newton on r.
+//        msms_initial_guess ((4.15), (4.16)); the root found is polished by Newton on r.
 //     A root with s < 0 is taken as a penetration only if n_A·n_B < 0 and Γ_B lies
-//     inside A's section at ζ_A (this rejects the far-side critical points, e.g.
+//     inside A's section at ζ_A ((4.11); this rejects the far-side critical points, e.g.
 //     A's back against B's back, which also have s < 0 and anti-parallel normals);
 //     otherwise the search goes on (step 1 leaves it, step 2 tries the next start).
-//  3. Classification of the final point (first match wins):
+//  3. Classification of the final point (first match wins; docs/formulation.md §4
+//     "Classification"):
 //        not_converged       non-finite values
 //        outside_element     |ζ_A| or |ζ_B| > 1 + zeta_tolerance, or the iterate left
 //                            the element (see "Leaving the element" below)
 //        intersection_root   |g| ≤ intersection_tolerance·ℓ and the normals are not
 //                            anti-parallel (n_A·n_B > −1 + 1e-6)
-//        near_parallel       min |eig(D H D)| ≤ near_parallel_tolerance · |g|/ℓ (tested
+//        near_parallel       min |eig(D H D)| ≤ near_parallel_tolerance · |g|/ℓ (4.17) (tested
 //                            first with the bound 1/‖(D H D)⁻¹‖_F ≥ min|λ|/2, the 4×4
 //                            eigen-solve only when that bound does not clear it)
 //                            (also reported instead of not_converged when the last
@@ -66,11 +68,11 @@
 //        not_converged       iteration cap or no root found
 //        normals_not_opposed n_A·n_B ≥ 0
 //        converged           otherwise
-//     `in_contact` (the pair acts): s < 0, the residual converged (r = 0 at c), both
+//     `in_contact` (the pair acts, (4.18)): s < 0, the residual converged (r = 0 at c), both
 //     ζ inside the elements and n_A·n_B < 0, with status converged OR near_parallel.
 //     A near-parallel contact (flat face on flat face, parallel axes) has a well
 //     defined gap and force although its point is not unique; the pair kernel
-//     handles its singular H with a pseudo-inverse (msms_pair_kernel.hpp).
+//     handles its singular H with a pseudo-inverse ((5.7), msms_pair_kernel.hpp).
 //
 // Leaving the element (outside_element early exit). When an iterate of the
 // minimization (step 1) or of the continuation (step 2a) has |ζ| > 1 + zeta_tolerance

@@ -1,4 +1,4 @@
-// MS-MS penalty pair kernel (formulation.md §5); see msms_pair_kernel.hpp.
+// MS-MS penalty pair kernel (docs/formulation.md §5, (5.1)–(5.10)); see msms_pair_kernel.hpp.
 #include "formulations/msms/msms_pair_kernel.hpp"
 
 namespace bc {

@@ -1,16 +1,17 @@
-// Broad phase of the contact search (design.md, "contact: broad phase (FCL) →
-// candidate element pairs"): which element pairs can possibly touch.
+// Broad phase of the contact search (docs/architecture.md "The data's way through a
+// run": "broad phase (FCL AABB tree) → candidate element pairs"; docs/formulation.md
+// (6.1)–(6.3), default margin (6.4)): which element pairs can possibly touch.
 //
-// Bounding volume of element e (formulation.md §3): the element's contact surface
-// Γ(ζ, θ) = x(ζ) + Q(ζ) c(θ) lies within R_e of the chord between its end nodes,
-// because |Q(ζ) c| ≤ N1 |Q_A c| + N2 |Q_B c| = |c| ≤ R_e (R_e: the section's
-// bounding radius; Q_A, Q_B orthogonal). Each element therefore gets the
-// axis-aligned box
+// Bounding volume of element e (docs/formulation.md (3.12)): the element's contact
+// surface Γ(ζ, θ) = x(ζ) + Q(ζ) c(θ) lies within R_e of the chord between its end
+// nodes, because |Q(ζ) c| ≤ N1 |Q_A c| + N2 |Q_B c| = |c| ≤ R_e (R_e: the section's
+// bounding radius (3.5); Q_A, Q_B orthogonal). Each element therefore gets the
+// axis-aligned box (6.1)
 //   box_e = AABB(all nodes of e, the middle node of quadratic elements included)
 //           grown by R_e + margin/2 on every side,
 // registered in FCL's dynamic AABB tree (fcl::DynamicAABBTreeCollisionManagerd).
 //
-// Candidate pair (e, f): the boxes overlap, i.e. the un-inflated enclosures
+// Candidate pair (e, f), (6.2): the boxes overlap, i.e. the un-inflated enclosures
 // (nodes ± R) come within `margin` of each other along every axis, and
 //   * e ≠ f and e, f share no node,
 //   * if e and f lie on the same beam: only with `self_contact`, and only when
@@ -19,7 +20,7 @@
 // otherwise make every (i, i+2) pair a candidate of a straight, untouched beam,
 // and none of the scenes asks for self-contact.
 //
-// Validity of a stale list: the surface moves with the nodes (rotations keep it
+// Validity of a stale list (6.3): the surface moves with the nodes (rotations keep it
 // within R of the chord), so if no node moved more than margin/2 since the last
 // update, no pair outside the list can have come into contact: two elements
 // moving towards each other close at most the margin between their enclosures.

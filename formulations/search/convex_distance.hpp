@@ -1,16 +1,17 @@
 // Independent distance between two convex "section prisms", for verifying the
-// local closest-point problems of the formulations (formulation.md §7: "libccd
-// GJK on the exact convex section prism, dense sampling").
+// local closest-point problems of the formulations (docs/formulation.md §7,
+// "Independent distance computation", (7.5)–(7.7): libccd GJK on the exact convex
+// section prism, dense sampling).
 //
 // Section prism: a straight element whose two end sections have the same
-// rotation R. Its surface (formulation.md §3 with Q_A = Q_B = R) is
+// rotation R. Its surface (docs/formulation.md (3.6) with R_1 = R_2 = R) is
 //   Γ(ζ, θ) = x(ζ) + R c(θ),   x(ζ) on the segment [start, end],
 // and the convex body is the segment ⊕ the superelliptical disc
 //   D = { R [x, y, 0]ᵀ : |x/a|ⁿ + |y/b|ⁿ ≤ 1 },  n ≥ 2
 // (lateral surface plus the two flat end caps). The axis end − start need not be
 // along R e3: a sheared prism is still convex.
 //
-// Support function (exact, closed form). For a direction d, let (d1, d2) be its
+// Support function (exact, closed form; (7.5)). For a direction d, let (d1, d2) be its
 // components on R e1, R e2 and g = (a d1, b d2). Maximizing g·(u, v) over
 // |u|ⁿ + |v|ⁿ ≤ 1 is Hölder's inequality with the dual exponent p = n/(n − 1):
 //   h_D(d) = ‖g‖_p,   u = sign(g1) |g1|^(p−1) / ‖g‖_p^(p−1)   (v likewise),
@@ -21,13 +22,13 @@
 // wrapped only in convex_distance.cpp; libccd 2.1 itself has no GJK distance),
 // EPA for the penetration depth when the bodies overlap. For separated bodies the
 // result is bracketed: distance = |point_a − point_b| for points of the two
-// bodies (an upper bound), lower_bound = the width of a separating slab
+// bodies (an upper bound), lower_bound = the width of a separating slab (7.6)
 //   f(v) = −h_A(v) − h_B(−v)   (unit v; h the support value, ∇f = s_B(−v) − s_A(v)),
 // maximized by ascent on the sphere from GJK's direction (a certificate: the exact
 // distance lies in [lower_bound, distance]; the ascent's support pairs may also
 // lower the upper bound, which GJK already had tight in every tested case).
 //
-// Dense sampling (the brute-force cross-check): sample lateral surface and both
+// Dense sampling (the brute-force cross-check, (7.7)): sample lateral surface and both
 // caps of each prism on a grid, take the closest pair of samples; optionally
 // zoom in around the best pair. Sampled points lie on the bodies, so the sampled
 // distance is never below the exact one, and exceeds it by at most the sum of the

@@ -1,7 +1,8 @@
 // Tests of the geometrically exact beam element (beams/beam_element.hpp,
-// formulation.md §2) for the 2-node and 3-node elements: residual and tangent
-// against central finite differences, rigid motions, objectivity, constant
-// curvature against closed forms, curved stress-free references and commits.
+// docs/formulation.md (2.3)–(2.14)) for the 2-node and 3-node elements: residual and
+// tangent against central finite differences (7.8), rigid motions, objectivity,
+// constant curvature against closed forms, curved stress-free references (2.13) and
+// commits (2.14).
 #include "beams/beam_element.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,8 @@
-// Tests of beams/rotation.hpp (formulation.md §1): the Rodrigues rotation Q(α)
-// against the Euler–Rodrigues formula, the spin matrix Ξ(α), first and second
-// derivatives of Q(α)v by finite differences, the inverse maps, and many-turn
-// updated-Lagrangian composition. Singular cases are named: near zero, near π.
+// Tests of beams/rotation.hpp (docs/formulation.md (1.1)–(1.7)): the Rodrigues
+// rotation Q(α) (1.2) against the Euler–Rodrigues formula, the spin matrix Ξ(α) (1.3),
+// first and second derivatives of Q(α)v (1.4), (1.5) by finite differences, the
+// inverse maps (1.6), and many-turn updated-Lagrangian composition (1.7). Singular
+// cases are named: near zero, near π.
 #include "beams/rotation.hpp"
 
 #include <gtest/gtest.h>

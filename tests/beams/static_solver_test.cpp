@@ -1,8 +1,9 @@
-// Behaviour of the static solver (beams/static_solver.hpp, formulation.md §2) on
-// small cantilevers built in code: prescribed motions of a driven support, sub-step
-// independence in the linear range, reactions in equilibrium with the loads,
-// failure reporting of a non-adaptive step, bisection of an adaptive one and the
-// quadratic convergence of the Newton iterations.
+// Behaviour of the static solver (beams/static_solver.hpp, docs/formulation.md
+// (2.19)–(2.27)) on small cantilevers built in code: prescribed motions of a driven
+// support (2.20), (2.21), sub-step independence in the linear range, reactions in
+// equilibrium with the loads (2.27), failure reporting of a non-adaptive step,
+// bisection of an adaptive one (2.26) and the quadratic convergence of the Newton
+// iterations.
 #include "beams/static_solver.hpp"
 
 #include <gtest/gtest.h>

@@ -1,9 +1,9 @@
-// Tests of beams/superellipse_section.hpp (formulation.md §2–3): ρ(θ) and c(θ)
-// derivatives by finite differences and by the local expansion at θ = kπ/2,
-// the section constants against closed forms (circle, ellipse, rectangle limit)
-// and independent quadrature, the numeric torsion constant against the exact
-// ellipse value and the rectangle series, the bounding radius, and argument
-// validation.
+// Tests of beams/superellipse_section.hpp (docs/formulation.md (3.2)–(3.5),
+// (2.15)–(2.17)): ρ(θ) and c(θ) derivatives (3.3), (3.4) by finite differences and by
+// the local expansion at θ = kπ/2, the section constants (2.15) against closed forms
+// (circle, ellipse, rectangle limit) and independent quadrature, the numeric torsion
+// constant (2.16), (2.17) against the exact ellipse value and the rectangle series,
+// the bounding radius (3.5), and argument validation.
 #include "beams/superellipse_section.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // Tests of the run recorder (benchmarks/harness/run_output.hpp): the CSV headers
 // and rows, monitor values, summary.json, the dropping and counting of non-finite
-// values, the VTU tessellation of the beam surfaces (formulation.md §3) and the
+// values, the VTU tessellation of the beam surfaces (docs/formulation.md (3.6)) and the
 // atomic writing of every file.
 #include "benchmarks/harness/run_output.hpp"
 
@@ -598,8 +598,8 @@ TEST(RunRecorder, VtuFollowsTranslationAndRotationOfTheNodes) {
     EXPECT_TRUE(point_at(displacement, p).isApprox(shift, 1e-9)) << p;
   }
   // θ = 0 points of "upper" at each station ζ_j: x(ζ) + a (N1 Q_A + N2 Q_B) e1, with
-  // Q_A e1 = z and Q_B e1 = x: the rotation tensors are interpolated (formulation.md §3),
-  // so between the ends the point is not at distance a from the centerline.
+  // Q_A e1 = z and Q_B e1 = x: the rotation tensors are interpolated (docs/formulation.md
+  // (3.6)), so between the ends the point is not at distance a from the centerline.
   for (int j = 0; j <= kPointsZeta; ++j) {
     const double zeta = -1.0 + 2.0 * j / kPointsZeta;
     const double n1 = 0.5 * (1.0 - zeta);

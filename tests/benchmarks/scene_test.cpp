@@ -1,6 +1,6 @@
 // Tests of the scene reader (benchmarks/harness/scene.hpp) and of the beam
 // builders add_straight_beam / add_arc_beam (beams/model.hpp): every committed
-// scene file parses, the paper scenes give the model of scenes.md, and each kind
+// scene file parses, the paper scenes give the model of docs/scenes.md §1, and each kind
 // of bad input is rejected with the right key.
 #include "benchmarks/harness/scene.hpp"
 

@@ -1,5 +1,6 @@
 // The beam solver alone against closed-form and published solutions
-// (formulation.md §2 "Validate the beam alone", scenes in benchmarks/scenes/validation/).
+// (docs/formulation.md (7.2), (7.3); the scenes, in benchmarks/scenes/validation/, and
+// their reference values: docs/scenes.md §2).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -152,7 +152,7 @@ TEST_F(BeamSurfaceTest, DofJacobianMatchesFiniteDifferences) {
         fd.col(k) = (plus - minus) / (2 * h);
       }
       EXPECT_LT(relative_error(analytic, fd, 1.0), kTolerance);
-      // The α blocks are −N_i skew(R_i c) Ξ(α_i) (formulation.md §5).
+      // The α blocks are −N_i skew(R_i c) Ξ(α_i) (docs/formulation.md (3.9), used in (5.4)).
       const SectionPoint c = section->point(theta);
       const double n1 = 0.5 * (1 - zeta);
       const Mat3 expected = -n1 * skew(surface.rotation(0) * c.c) * rodrigues_xi(nodes.alpha[0]);

@@ -1,7 +1,7 @@
-// MS-MS contact in the static solver (formulation.md §4–§7): the analytic force of
-// two crossing cantilevers, sliding across element ends (no contact lost or
-// counted twice), commit/rollback of the per-pair history, and bad input to the
-// factory. Scenes: benchmarks/scenes/validation/crossing_cantilevers_*.toml and
+// MS-MS contact in the static solver (docs/formulation.md §4–§7): the analytic force of
+// two crossing cantilevers (7.4), sliding across element ends (no contact lost or
+// counted twice; (6.5)–(6.8)), commit/rollback of the per-pair history (§6), and bad
+// input to the factory. Scenes: benchmarks/scenes/validation/crossing_cantilevers_*.toml and
 // benchmarks/scenes/stress/sliding_across_elements.toml.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -95,7 +95,7 @@ long status_count(const ContactStatistics& statistics, LocalStatus status) {
 }
 
 // ---------------------------------------------------------------------------
-// 1. Two crossing cantilevers: F = δ₀ / (c_A + c_B + 1/ε) (formulation.md §7).
+// 1. Two crossing cantilevers: F = δ₀ / (c_A + c_B + 1/ε) (docs/formulation.md (7.4)).
 //
 // Beam 0 (A) along x, beam 1 (B) along y above it, both clamped at their start;
 // B's clamp moves rigidly by the step's motion (0, 0, −d). The crossing is the
@@ -196,7 +196,7 @@ double check_crossing(const std::string& file, double penalty) {
   const ContactReport& report = last.reports.front();
   const double force = report.force_on_a.norm();
 
-  // Force magnitude: the analytic value within 1 % (formulation.md §7); measured
+  // Force magnitude: the analytic value within 1 % (docs/formulation.md (7.4)); measured
   // 1.5e-4 (circular) and 2.3e-4 (elliptic), the mesh's discretization error, so
   // 2e-3 is asserted.
   EXPECT_NEAR(force, expected, 2e-3 * expected);
@@ -402,7 +402,7 @@ TEST(MsmsSlidingTest, BeamAt60DegreesKeepsOneContactAcrossElementEndsOfBoth) {
 // it. Beam A: arc of radius 1 about (0, 0, −1) in the x-z plane, 40°, 8
 // elements of 5°, clamped at both ends, its top node at (0, 0, 0) between
 // elements 3 and 4. Its contact surface is the cylinder r = 0.02 around the
-// chords (formulation.md §3). Beam B as in sliding_across_elements.toml (along
+// chords (docs/formulation.md (3.6)). Beam B as in sliding_across_elements.toml (along
 // y, r = 0.02, both ends driven), initially above the middle of the chord of A's
 // element 3 (x = −sin 2.5° cos 2.5°, chord surface at cos² 2.5° − 1 + r/cos 2.5°),
 // 0.002 above it; pressed by 0.003 (δ₀ = 1e-3), then dragged over the top node

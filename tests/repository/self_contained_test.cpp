@@ -1,9 +1,9 @@
 // The repository stands alone: no tracked text file refers to a path outside it.
 // Flagged: a relative reference "../…" that climbs above the repository root from
-// the file's own folder, and absolute paths of a particular machine (home, work or
-// temporary folders, and the folder this checkout happens to live in). System
-// interfaces such as /proc/cpuinfo or /usr/bin/env are not references to files of
-// a user's machine and are allowed.
+// the file's own folder or names nothing that exists in it, and absolute paths of a particular
+// machine (home, work or temporary folders, and the folder this checkout happens to live in).
+// System interfaces such as /proc/cpuinfo or /usr/bin/env are not references to files of a user's
+// machine and are allowed.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -83,12 +83,16 @@ std::vector<std::string> outside_references(const fs::path& file, const std::str
       if (i > 0 && is_path_character(line[i - 1])) continue;
       std::size_t end = i;
       while (end < line.size() && is_path_character(line[end])) ++end;
-      const std::string reference = line.substr(i, end - i);
+      std::string reference = line.substr(i, end - i);
+      while (reference.ends_with('.')) reference.pop_back();  // end of a sentence
       const fs::path resolved = (folder / reference).lexically_normal();
       const fs::path relative = resolved.lexically_relative(kRoot);
       if (relative.empty() || *relative.begin() == "..") {
         problems.push_back("line " + std::to_string(line_number) + ": '" + reference +
                            "' points outside the repository");
+      } else if (!fs::exists(resolved)) {
+        problems.push_back("line " + std::to_string(line_number) + ": '" + reference +
+                           "' does not exist in the repository");
       }
     }
     for (const std::string& prefix : prefixes) {
@@ -110,6 +114,8 @@ TEST(SelfContainedRepository, NoTrackedTextFileRefersToAPathOutsideIt) {
   ASSERT_GT(files.size(), 50u) << "found too few files under " << kRoot;
   int text_files = 0;
   for (const fs::path& file : files) {
+    // This file's own test inputs are deliberate bad references.
+    if (file.filename() == "self_contained_test.cpp") continue;
     const std::string text = bc::read_text(file);
     if (text.find('\0') != std::string::npos) continue;  // binary (figures)
     ++text_files;
@@ -123,6 +129,10 @@ TEST(SelfContainedRepository, NoTrackedTextFileRefersToAPathOutsideIt) {
 TEST(SelfContainedRepository, TheCheckFlagsEscapingAndMachinePaths) {
   const fs::path file = kRoot / "docs" / "example.md";
   EXPECT_TRUE(outside_references(file, "see [the README](../README.md) and ./schemas/").empty());
+  EXPECT_EQ(outside_references(kRoot / "results" / "paper" / "README.md",
+                               "values of ../shared/docs/scenes.md.")
+                .size(),
+            1u);
   EXPECT_EQ(outside_references(file, "notes in ../../shared/docs/scenes.md").size(), 1u);
   EXPECT_EQ(outside_references(file,
                                "data from `/"
