@@ -17,7 +17,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -381,7 +380,10 @@ TEST(CliTest, RunThatCannotConvergeExitsWithOneAndKeepsFiniteConvergedOutputs) {
   EXPECT_TRUE(steps[1].starts_with("1,0.5,")) << steps[1];
   EXPECT_TRUE(steps[2].starts_with("2,1,")) << steps[2];
   for (std::size_t row = 1; row < steps.size(); ++row) {
-    EXPECT_TRUE(std::regex_match(steps[row], std::regex("[0-9]+,[0-9.]+,[0-9]+,1,0")))
+    const std::vector<std::string> fields = bc::split(steps[row]);
+    ASSERT_EQ(fields.size(), 5u) << steps[row];
+    EXPECT_TRUE(bc::is_decimal(fields[0]) && bc::is_decimal(fields[1], true) &&
+                bc::is_decimal(fields[2]) && fields[3] == "1" && fields[4] == "0")
         << steps[row];
   }
   // The Newton log holds the failed attempt too (sub-step 3), the monitors only t ≤ 1.

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
-#include <regex>
 #include <sstream>
 
 #include "beams/static_solver.hpp"
@@ -20,8 +19,7 @@ namespace {
 // The scene with its (single) beam meshed by `elements` elements.
 Scene with_elements(const std::string& file, int elements) {
   const std::string text =
-      std::regex_replace(read_text(scene_path("validation/" + file)),
-                         std::regex("elements = [0-9]+"), "elements = " + std::to_string(elements));
+      with_integer_after(read_text(scene_path("validation/" + file)), "elements = ", elements);
   return parse_scene(text, file);
 }
 
@@ -98,9 +96,8 @@ TEST(ValidationTest, TipLoadQuadraticMeshConvergence) {
 
 double roll_up_gap(const std::string& file, int elements, bool linear) {
   std::string text =
-      std::regex_replace(read_text(scene_path("validation/" + file)),
-                         std::regex("elements = [0-9]+"), "elements = " + std::to_string(elements));
-  if (linear) text = std::regex_replace(text, std::regex("\"quadratic\""), "\"linear\"");
+      with_integer_after(read_text(scene_path("validation/" + file)), "elements = ", elements);
+  if (linear) text = replace_all(text, "\"quadratic\"", "\"linear\"");
   const Scene scene = parse_scene(text, file);
   Solved solved = solve(scene);
   EXPECT_TRUE(solved.result.converged) << solved.result.failure;
