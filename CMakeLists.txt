@@ -131,7 +131,7 @@ install(TARGETS beams formulations harness EXPORT beamcontactTargets
 install(TARGETS beamcontact RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 foreach(folder beams formulations benchmarks/harness)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/ DESTINATION ${BEAMCONTACT_INSTALL_INCLUDEDIR}/${folder}
-          FILES_MATCHING PATTERN "*.hpp")
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "*_internal.hpp" EXCLUDE)
 endforeach()
 install(EXPORT beamcontactTargets NAMESPACE beamcontact:: DESTINATION ${BEAMCONTACT_INSTALL_CMAKEDIR})
 set(BEAMCONTACT_CONFIG_EXTRA_DEPENDENCIES "")

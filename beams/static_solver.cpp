@@ -46,7 +46,8 @@ void assemble_element(const Model& model, const ModelState& state, int element_i
 
 }  // namespace
 
-void assemble_beams(const Model& model, const ModelState& state, SystemAssembly& assembly) {
+void internal::assemble_beams(const Model& model, const ModelState& state,
+                              SystemAssembly& assembly) {
   for (std::size_t e = 0; e < model.elements.size(); ++e) {
     if (model.elements[e].type == ElementType::linear) {
       assemble_element<2>(model, state, static_cast<int>(e), assembly);
@@ -269,7 +270,7 @@ class Solver {
   void assemble(const NodalLoads& loads, bool& contact_ok) {
     const auto start = Clock::now();
     assembly_.clear(true);
-    assemble_beams(model_, state_, assembly_);
+    internal::assemble_beams(model_, state_, assembly_);
     assemble_loads(loads, state_, assembly_);
     result_.assembly_time_s += seconds_since(start);
     contact_ok = true;

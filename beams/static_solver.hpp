@@ -77,8 +77,13 @@ struct SolveObserver {
 SolveResult solve_static(const Model& model, ModelState& state, ForceContribution* contact,
                          const SolveObserver& observer);
 
-/// Assemble beam internal forces, external loads at `time` and contact into `assembly`
-/// for the current state. Exposed for benchmarks and tests.
+namespace internal {
+
+/// Beam internal forces (and the tangent if assembly.with_tangent()) of every element
+/// for the current state, added into `assembly` ((2.11), (2.12)). Not part of the API:
+/// the solver's first assembly phase, exposed for the micro-benchmarks and tests.
 void assemble_beams(const Model& model, const ModelState& state, SystemAssembly& assembly);
+
+}  // namespace internal
 
 }  // namespace bc

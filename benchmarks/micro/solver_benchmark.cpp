@@ -1,7 +1,7 @@
 // Micro-benchmarks of one Newton iteration K Δ = −R of the static solver
 // (beams/static_solver.hpp, docs/formulation.md (2.19); the solver: (2.19)–(2.27))
 // without contact, split into its two phases:
-//   assembly      bc::assemble_beams into a SystemAssembly with the tangent, then
+//   assembly      bc::internal::assemble_beams into a SystemAssembly with the tangent, then
 //                 the sparse matrix built from the triplets;
 //   linear solve  bc::SymmetricLinearSolver factorize + solve of the tangent reduced
 //                 to the free DOFs (all DOFs of supported nodes removed), with the
@@ -101,7 +101,7 @@ void reduced_system(const DeformedModel& deformed, Eigen::SparseMatrix<double>& 
                     Eigen::VectorXd& rhs) {
   SystemAssembly assembly(deformed.model.dof_count());
   assembly.clear(true);
-  assemble_beams(deformed.model, deformed.state, assembly);
+  internal::assemble_beams(deformed.model, deformed.state, assembly);
   std::vector<Eigen::Triplet<double>> reduced;
   reduced.reserve(assembly.triplets().size());
   for (const auto& t : assembly.triplets()) {
@@ -125,12 +125,12 @@ void assembly_benchmark(benchmark::State& benchmark_state, const DeformedModel& 
   Eigen::Index nonzeros = 0;
   // Warm-up: the triplet list reaches its final capacity (kept by clear()), as it
   // does after the first iteration of a solve.
-  assemble_beams(deformed.model, deformed.state, assembly);
+  internal::assemble_beams(deformed.model, deformed.state, assembly);
   double kernel_seconds = 0.0, sparse_seconds = 0.0;
   for (auto _ : benchmark_state) {
     const auto start = Clock::now();
     assembly.clear(true);
-    assemble_beams(deformed.model, deformed.state, assembly);
+    internal::assemble_beams(deformed.model, deformed.state, assembly);
     const auto kernels_done = Clock::now();
     const Eigen::SparseMatrix<double> tangent = assembly.tangent();
     nonzeros = tangent.nonZeros();

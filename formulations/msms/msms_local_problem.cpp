@@ -2,11 +2,19 @@
 // described in msms_local_problem.hpp.
 #include "formulations/msms/msms_local_problem.hpp"
 
+#include "formulations/msms/msms_local_problem_internal.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace bc {
+
+using internal::evaluate_msms_local;
+using internal::msms_column_scaling;
+using internal::msms_normal_alignment_system;
+using internal::msms_section_size;
+using internal::MsmsLocalEvaluation;
 
 namespace {
 
@@ -361,18 +369,18 @@ bool saddle_search_from_scratch(const Context& ctx, const Vec4* starts, int star
 
 }  // namespace
 
-double msms_section_size(const BeamSurface& a, const BeamSurface& b) {
+double internal::msms_section_size(const BeamSurface& a, const BeamSurface& b) {
   return std::max({a.section().a(), a.section().b(), b.section().a(), b.section().b()});
 }
 
-Eigen::Vector4d msms_column_scaling(const MsmsLocalEvaluation& ev) {
+Eigen::Vector4d internal::msms_column_scaling(const MsmsLocalEvaluation& ev) {
   Vec4 d;
   for (int i = 0; i < 4; ++i) d[i] = 1.0 / std::max(ev.jacobian.col(i).norm(), 1e-300);
   return d;
 }
 
-Eigen::Matrix4d msms_hessian_pseudo_inverse(const MsmsLocalEvaluation& ev, double drop_threshold,
-                                            int* dropped) {
+Eigen::Matrix4d internal::msms_hessian_pseudo_inverse(const MsmsLocalEvaluation& ev,
+                                                      double drop_threshold, int* dropped) {
   const Vec4 d = msms_column_scaling(ev);
   const Mat4 hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Mat4> eig(hs);
@@ -389,8 +397,8 @@ Eigen::Matrix4d msms_hessian_pseudo_inverse(const MsmsLocalEvaluation& ev, doubl
   return d.asDiagonal() * (v * inverse_lambda.asDiagonal() * v.transpose()) * d.asDiagonal();
 }
 
-MsmsLocalEvaluation evaluate_msms_local(const BeamSurface& a, const BeamSurface& b,
-                                        const Eigen::Vector4d& c) {
+MsmsLocalEvaluation internal::evaluate_msms_local(const BeamSurface& a, const BeamSurface& b,
+                                                  const Eigen::Vector4d& c) {
   MsmsLocalEvaluation ev;
   ev.a = a.evaluate(c[0], c[1]);
   ev.b = b.evaluate(c[2], c[3]);
@@ -412,9 +420,9 @@ MsmsLocalEvaluation evaluate_msms_local(const BeamSurface& a, const BeamSurface&
   return ev;
 }
 
-void msms_normal_alignment_system(const BeamSurface& a, const BeamSurface& b,
-                                  const Eigen::Vector4d& c, Eigen::Vector4d& residual,
-                                  Eigen::Matrix4d& jacobian) {
+void internal::msms_normal_alignment_system(const BeamSurface& a, const BeamSurface& b,
+                                            const Eigen::Vector4d& c, Eigen::Vector4d& residual,
+                                            Eigen::Matrix4d& jacobian) {
   const SurfacePoint pa = a.evaluate(c[0], c[1]);
   const SurfacePoint pb = b.evaluate(c[2], c[3]);
   const Vec3 g = pa.position - pb.position;
@@ -507,13 +515,15 @@ MsmsLocalSolution solve_msms_local_problem(const ElementSurfaceNodes& a,
                                            const ElementSurfaceNodes& b,
                                            const Eigen::Vector4d& start, bool was_penetrating,
                                            const MsmsLocalOptions& options) {
-  return solve_msms_local_problem(BeamSurface(a), BeamSurface(b), start, was_penetrating, options);
+  return internal::solve_msms_local_problem(BeamSurface(a), BeamSurface(b), start, was_penetrating,
+                                            options);
 }
 
-MsmsLocalSolution solve_msms_local_problem(const BeamSurface& a, const BeamSurface& b,
-                                           const Eigen::Vector4d& start, bool was_penetrating,
-                                           const MsmsLocalOptions& options,
-                                           MsmsLocalEvaluation* final_evaluation) {
+MsmsLocalSolution internal::solve_msms_local_problem(const BeamSurface& a, const BeamSurface& b,
+                                                     const Eigen::Vector4d& start,
+                                                     bool was_penetrating,
+                                                     const MsmsLocalOptions& options,
+                                                     MsmsLocalEvaluation* final_evaluation) {
   const Context ctx{a, b, options, section_size(a, b)};
   MsmsLocalSolution out;
   MsmsLocalEvaluation local_ev;

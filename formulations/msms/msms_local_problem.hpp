@@ -128,37 +128,6 @@ struct MsmsLocalSolution {
   bool in_contact = false;          ///< the pair acts (header comment, step 3)
 };
 
-/// Values and derivatives of the local problem at one c.
-struct MsmsLocalEvaluation {
-  SurfacePoint a, b;
-  Vec3 g;                                ///< Γ_A − Γ_B [m]
-  Eigen::Matrix<double, 3, 4> jacobian;  ///< G = ∂g/∂c [m]
-  Eigen::Vector4d residual;              ///< r = Gᵀ g [m²]
-  Eigen::Matrix4d hessian;               ///< H [m²]
-};
-
-/// Section size ℓ of a pair: the largest semi-axis of the two sections [m].
-double msms_section_size(const BeamSurface& a, const BeamSurface& b);
-
-/// Column scaling D = diag(1/|∂g/∂c_i|) of an evaluation [1/m].
-Eigen::Vector4d msms_column_scaling(const MsmsLocalEvaluation& evaluation);
-
-/// Pseudo-inverse of H through the scaled Hessian: D (D H D)⁺ D, where (D H D)⁺ keeps
-/// only the eigen-directions with |λ| > drop_threshold (dimensionless). Equal to H⁻¹
-/// when every |λ| exceeds the threshold. `dropped` (optional) receives the number of
-/// directions dropped.
-Eigen::Matrix4d msms_hessian_pseudo_inverse(const MsmsLocalEvaluation& evaluation,
-                                            double drop_threshold, int* dropped = nullptr);
-
-/// Evaluate g, G, r, H at c.
-MsmsLocalEvaluation evaluate_msms_local(const BeamSurface& a, const BeamSurface& b,
-                                        const Eigen::Vector4d& c);
-
-/// Normal-alignment residual e(c) of step 2b and its Jacobian ∂e/∂c (exposed for tests).
-void msms_normal_alignment_system(const BeamSurface& a, const BeamSurface& b,
-                                  const Eigen::Vector4d& c, Eigen::Vector4d& residual,
-                                  Eigen::Matrix4d& jacobian);
-
 /// Start for a pair without history: closest points of the two element chords
 /// (segments node 1 → node 2, clamped to ζ ∈ [−1, 1]; parallel chords: middle of
 /// the overlap), and for each element the θ whose outward section normal points,
@@ -172,12 +141,5 @@ MsmsLocalSolution solve_msms_local_problem(const ElementSurfaceNodes& a,
                                            const ElementSurfaceNodes& b,
                                            const Eigen::Vector4d& start, bool was_penetrating,
                                            const MsmsLocalOptions& options = {});
-
-/// Same, on surfaces already built. If `final_evaluation` is non-null it receives
-/// the evaluation at the returned c (used by the pair kernel to avoid re-evaluating).
-MsmsLocalSolution solve_msms_local_problem(const BeamSurface& a, const BeamSurface& b,
-                                           const Eigen::Vector4d& start, bool was_penetrating,
-                                           const MsmsLocalOptions& options = {},
-                                           MsmsLocalEvaluation* final_evaluation = nullptr);
 
 }  // namespace bc

@@ -1,7 +1,14 @@
 // MS-MS penalty pair kernel (docs/formulation.md §5, (5.1)–(5.10)); see msms_pair_kernel.hpp.
 #include "formulations/msms/msms_pair_kernel.hpp"
 
+#include "formulations/msms/msms_local_problem_internal.hpp"
+
 namespace bc {
+
+using internal::msms_column_scaling;
+using internal::msms_hessian_pseudo_inverse;
+using internal::msms_section_size;
+using internal::MsmsLocalEvaluation;
 
 void msms_pair_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b, double penalty,
                       const Eigen::Vector4d& start, bool was_penetrating,
@@ -9,7 +16,8 @@ void msms_pair_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b
   const BeamSurface surface_a(a);
   const BeamSurface surface_b(b);
   MsmsLocalEvaluation ev;
-  out.local = solve_msms_local_problem(surface_a, surface_b, start, was_penetrating, options, &ev);
+  out.local = internal::solve_msms_local_problem(surface_a, surface_b, start, was_penetrating,
+                                                 options, &ev);
   out.active = out.local.in_contact;
   out.energy = 0.0;
   out.force_on_a.setZero();

@@ -28,11 +28,8 @@
 // distance lies in [lower_bound, distance]; the ascent's support pairs may also
 // lower the upper bound, which GJK already had tight in every tested case).
 //
-// Dense sampling (the brute-force cross-check, (7.7)): sample lateral surface and both
-// caps of each prism on a grid, take the closest pair of samples; optionally
-// zoom in around the best pair. Sampled points lie on the bodies, so the sampled
-// distance is never below the exact one, and exceeds it by at most the sum of the
-// two covering radii of the (first, global) grid.
+// The brute-force cross-check by dense sampling is a test oracle, not part of the
+// program: tests/support/dense_sampling.hpp.
 //
 // Units: lengths in metres.
 #pragma once
@@ -77,24 +74,5 @@ struct ConvexDistanceResult {
 /// Throws std::invalid_argument for a, b ≤ 0 or n < 2.
 ConvexDistanceResult convex_prism_distance(const PrismGeometry& a, const PrismGeometry& b,
                                            double tolerance = 1e-13);
-
-struct SampledDistanceResult {
-  double distance = 0.0;         ///< after the zoom-in refinements [m]
-  double coarse_distance = 0.0;  ///< of the global grid [m]
-  double covering_radius_a =
-      0.0;  ///< every point of A's surface is this close to a global sample [m]
-  double covering_radius_b = 0.0;
-  Vec3 point_a = Vec3::Zero();
-  Vec3 point_b = Vec3::Zero();
-};
-
-/// Brute-force distance between the surfaces (lateral surface and both end caps)
-/// of two section prisms; meaningful for separated prisms.
-/// @param samples      samples around the section; axial and radial counts follow
-///                     from the same spacing. Cost ~ (samples² · length / perimeter)².
-/// @param refinements  zoom-in passes on a grid of ±2 cells around the best pair
-///                     (each with the same sample counts); 0 for none
-SampledDistanceResult dense_sampled_distance(const PrismGeometry& a, const PrismGeometry& b,
-                                             int samples, int refinements = 0);
 
 }  // namespace bc

@@ -14,8 +14,13 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/dense_sampling.hpp"
+
 namespace bc {
 namespace {
+
+using test_support::dense_sampled_distance;
+using test_support::SampledDistanceResult;
 
 // Section frame [e1, e2, e3]: e3 along `axis`, e2 along the part of `b_direction`
 // across it, e1 = e2 × e3.

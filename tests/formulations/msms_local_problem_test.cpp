@@ -3,6 +3,7 @@
 // (separated, penetrating, from scratch and by continuation), the flat-face case
 // against a brute-force search of both surfaces, and the special statuses.
 #include "formulations/msms/msms_local_problem.hpp"
+#include "formulations/msms/msms_local_problem_internal.hpp"
 #include "tests/formulations/msms_test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,8 @@
 
 namespace bc {
 namespace {
+
+using namespace internal;  // the local problem's internals under test
 
 constexpr double kPi = std::numbers::pi;
 

@@ -3,6 +3,7 @@
 // tangent against finite differences of the residual, symmetry, A/B swap,
 // equilibrium of the nodal forces, the paper's case-1 force, inactive pairs.
 #include "formulations/msms/msms_pair_kernel.hpp"
+#include "formulations/msms/msms_local_problem_internal.hpp"
 #include "tests/formulations/msms_test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +17,8 @@
 
 namespace bc {
 namespace {
+
+using namespace internal;  // the local problem's internals under test
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kPenalty = 1e5;
