@@ -12,8 +12,10 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -38,9 +40,14 @@ inline constexpr int kLocalStatusCount = 6;
 std::string_view to_string(LocalStatus status);
 
 /// One active contact point at a converged sub-step (force on beam A, global).
+/// Convective coordinates: ζ along each element ([−1, 1] inside; for centerline
+/// formulations the curve parameter ξ of the element), θ around the section where
+/// the formulation has one (MS-MS, node-to-surface), otherwise absent.
 struct ContactReport {
   int beam_a = -1, element_a = -1, beam_b = -1, element_b = -1;  ///< element index within its beam
-  double zeta_a = 0.0, theta_a = 0.0, zeta_b = 0.0, theta_b = 0.0;
+  int point = 0;  ///< index of the contact point within its element pair
+  double zeta_a = 0.0, zeta_b = 0.0;
+  std::optional<double> theta_a, theta_b;
   double gap = 0.0;  ///< signed, negative in penetration [m]
   Vec3 point_a = Vec3::Zero(), point_b = Vec3::Zero();
   Vec3 force_on_a = Vec3::Zero();  ///< [N]
@@ -48,25 +55,12 @@ struct ContactReport {
   int local_iterations = 0;
 };
 
-/// Contact parameters read from a scene's [contact] table.
-struct ContactSettings {
-  std::string formulation =
-      "none";            ///< none | msms | point_to_point | line_to_line | node_to_surface
-  double penalty = 0.0;  ///< ε [N/m] (line_to_line: [N/m²] per unit length)
-  double margin = -1.0;  ///< broad-phase inflation [m]; < 0: automatic
-  double local_tolerance = 1e-12;  ///< on the local residual, relative to section size
-  int local_max_iterations = 50;
-  int line_to_line_gauss_points = 5;      ///< per slave element
-  int node_to_surface_points_zeta = 8;    ///< slave points along each element
-  int node_to_surface_points_theta = 16;  ///< slave points around the section
-};
-
-/// Counters of a formulation over a run.
+/// Counters of a formulation over a run (committed sub-steps only).
 struct ContactStatistics {
-  std::array<long, kLocalStatusCount> status_counts{};
-  int active_contacts_max = 0;
-  int local_iterations_max = 0;
-  double max_penetration = 0.0;  ///< ≥ 0 [m]
+  std::array<long, kLocalStatusCount> status_counts{};  ///< one per local problem solved
+  int active_contacts_max = 0;                          ///< most contact points of one sub-step
+  int local_iterations_max = 0;                         ///< most iterations of one local problem
+  double max_penetration = 0.0;                         ///< ≥ 0 [m]
   double broad_phase_time_s = 0.0;
   double contact_time_s = 0.0;
 };
@@ -76,7 +70,10 @@ class ContactFormulation : public ForceContribution {
   /// Contacts of the last committed sub-step.
   virtual std::vector<ContactReport> reports() const = 0;
   virtual ContactStatistics statistics() const = 0;
+  /// Canonical registered name.
   virtual std::string_view name() const = 0;
+  /// The settings it runs with, "key = value" (penalty and its origin included).
+  virtual std::vector<std::pair<std::string, std::string>> settings_used() const = 0;
 };
 
 }  // namespace bc

@@ -13,17 +13,35 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// Re-evaluations of neighbours per pass, at most this many times the candidate count
+// (a hand-over chain cannot be longer than the elements it crosses).
+constexpr std::size_t kMaxRevisitsPerCandidate = 4;
+
 }  // namespace
 
-void PairEvaluation::reset() {
+ContactPointContribution& PairEvaluation::add_contribution(int point) {
+  ContactPointContribution& contribution = sink_->emplace_back();
+  contribution.point = point;
+  contribution.report.point = point;
+  contribution.residual.setZero(dof_count);
+  if (with_tangent_) contribution.tangent.setZero(dof_count, dof_count);
+  return contribution;
+}
+
+void PairEvaluation::count_local_problem(LocalStatus status, int iterations) {
+  ++status_counts_[static_cast<int>(status)];
+  local_iterations_max_ = std::max(local_iterations_max_, iterations);
+}
+
+void PairEvaluation::reset(std::vector<ContactPointContribution>* sink, bool with_tangent) {
   dof_count = 0;
-  contributes = false;
+  histories.clear();
+  hand_overs.clear();
   failed = false;
-  status = LocalStatus::converged;
-  local_iterations = 0;
-  penetration = 0.0;
-  history = PairHistory{};
-  points.clear();
+  sink_ = sink;
+  with_tangent_ = with_tangent;
+  status_counts_.fill(0);
+  local_iterations_max_ = 0;
 }
 
 double default_contact_margin(const Model& model) {
@@ -57,6 +75,21 @@ void ElementPairContact::end_node_dofs(const Model& model, int element,
   }
 }
 
+int ElementPairContact::displacement_dofs(const Model& model, int element,
+                                          std::array<int, kMaxPairDofs>& dofs, int offset) {
+  const Element& e = model.elements[element];
+  const int nodes = node_count(e.type);
+  for (int i = 0; i < nodes; ++i) {
+    for (int k = 0; k < 3; ++k) dofs[offset + 3 * i + k] = kDofsPerNode * e.nodes[i] + k;
+  }
+  return 3 * nodes;
+}
+
+std::optional<ContactPointHistory> ElementPairContact::transfer_history(const ContactPointHistory&,
+                                                                        int, int, bool) const {
+  return std::nullopt;
+}
+
 namespace {
 
 // The element next to `element` on its beam beyond the end ζ = side (±1), or −1.
@@ -71,30 +104,27 @@ int neighbour_element(const Model& model, int element, int side) {
 }  // namespace
 
 CandidatePair ElementPairContact::hand_over(const Model& model, const CandidatePair& pair,
-                                            const PairHistory& previous,
-                                            const Eigen::Vector4d& exit_coordinates) {
-  const auto side_of = [](double zeta) { return zeta > 1.0 ? 1 : (zeta < -1.0 ? -1 : 0); };
-  const int side_a = side_of(exit_coordinates[0]);
-  const int side_b = side_of(exit_coordinates[2]);
+                                            const ContactPointHistory& previous,
+                                            const HandOver& request) {
   int element_a = pair.element_a, element_b = pair.element_b;
-  if (side_a != 0) element_a = neighbour_element(model, element_a, side_a);
-  if (side_b != 0) element_b = neighbour_element(model, element_b, side_b);
+  if (request.side_a != 0) element_a = neighbour_element(model, element_a, request.side_a);
+  if (request.side_b != 0) element_b = neighbour_element(model, element_b, request.side_b);
   if (element_a < 0 || element_b < 0) return CandidatePair{};
-  PairHistory moved = previous;
-  moved.coordinates = exit_coordinates;
-  moved.coordinates[0] -= 2.0 * side_a;
-  moved.coordinates[2] -= 2.0 * side_b;
-  moved.has_coordinates = true;
-  moved.penetrating = true;
-  CandidatePair neighbour{element_a, element_b};
-  if (element_a > element_b) {
-    neighbour = CandidatePair{element_b, element_a};
-    std::swap(moved.coordinates[0], moved.coordinates[2]);
-    std::swap(moved.coordinates[1], moved.coordinates[3]);
+  const bool swapped = element_a > element_b;
+  const CandidatePair neighbour =
+      swapped ? CandidatePair{element_b, element_a} : CandidatePair{element_a, element_b};
+  std::optional<ContactPointHistory> moved =
+      transfer_history(request.exit, request.side_a, request.side_b, swapped);
+  if (!moved) return CandidatePair{};
+  moved->valid = true;
+  moved->active = true;
+  moved->carried = previous.carried;
+  PairHistories& histories = trial_history_[key(neighbour)];
+  if (static_cast<int>(histories.size()) > request.point && histories[request.point].active) {
+    return CandidatePair{};
   }
-  const auto existing = trial_history_.find(key(neighbour));
-  if (existing != trial_history_.end() && existing->second.penetrating) return CandidatePair{};
-  trial_history_[key(neighbour)] = moved;
+  if (static_cast<int>(histories.size()) <= request.point) histories.resize(request.point + 1);
+  histories[request.point] = *moved;
   return neighbour;
 }
 
@@ -110,12 +140,6 @@ void ElementPairContact::begin_substep(const Model& model, const ModelState& sta
 }
 
 namespace {
-
-// How far the pair's contact point lies beyond its elements' ends (0: inside).
-double overshoot(const PairHistory& history) {
-  return std::max(
-      {0.0, std::abs(history.coordinates[0]) - 1.0, std::abs(history.coordinates[2]) - 1.0});
-}
 
 // Two elements on the same beam, next to each other.
 bool adjacent(const Model& model, int e, int f) {
@@ -140,27 +164,40 @@ void ElementPairContact::evaluate(const Model& model, const ModelState& state,
                                   const CandidatePair& pair, bool with_tangent,
                                   std::vector<CandidatePair>& handed_to) {
   const std::uint64_t pair_key = key(pair);
+  static const PairHistories kNone;
   const auto found = trial_history_.find(pair_key);
-  const PairHistory* previous = found == trial_history_.end() ? nullptr : &found->second;
-  const bool was_penetrating = previous != nullptr && previous->penetrating;
-  const bool carried_before = previous != nullptr && previous->carried;
-  const PairHistory before = was_penetrating ? *previous : PairHistory{};
-  evaluation_.reset();
-  evaluate_pair(model, state, pair, previous, with_tangent, evaluation_);
-  ++trial_status_counts_[static_cast<int>(evaluation_.status)];
-  trial_local_iterations_max_ = std::max(trial_local_iterations_max_, evaluation_.local_iterations);
+  const PairHistories before = found == trial_history_.end() ? kNone : found->second;
+  const std::size_t first = contributions_.size();
+  evaluation_.reset(&contributions_, with_tangent);
+  evaluate_pair(model, state, pair, before, with_tangent, evaluation_);
+  for (int s = 0; s < kLocalStatusCount; ++s) {
+    trial_status_counts_[s] += evaluation_.status_counts()[s];
+  }
+  trial_local_iterations_max_ =
+      std::max(trial_local_iterations_max_, evaluation_.local_iterations_max());
   if (evaluation_.failed) evaluation_failed_ = true;
-  trial_history_[pair_key] = evaluation_.history;
-  // A contact that left the elements (or is about to: a point slightly beyond an
-  // end) is offered to the neighbouring pair beyond that end.
-  const bool left = evaluation_.status == LocalStatus::outside_element ||
-                    (evaluation_.contributes && overshoot(evaluation_.history) > 0.0);
-  if (was_penetrating && left) {
-    const CandidatePair neighbour = hand_over(model, pair, before, evaluation_.history.coordinates);
+  trial_history_[pair_key] = evaluation_.histories;
+
+  PairRecord record;
+  record.pair = pair;
+  record.dof_count = evaluation_.dof_count;
+  record.dofs = evaluation_.dofs;
+  record.first = first;
+  record.count = contributions_.size() - first;
+  records_.push_back(record);
+  for (std::size_t i = first; i < contributions_.size(); ++i) {
+    const int point = contributions_[i].point;
+    carried_before_.push_back(point < static_cast<int>(before.size()) && before[point].carried);
+  }
+  // A contact that left the pair across an end goes to the neighbouring pair there.
+  for (const HandOver& request : evaluation_.hand_overs) {
+    const ContactPointHistory previous = request.point < static_cast<int>(before.size())
+                                             ? before[request.point]
+                                             : ContactPointHistory{};
+    if (!previous.active) continue;
+    const CandidatePair neighbour = hand_over(model, pair, previous, request);
     if (neighbour.element_a >= 0) handed_to.push_back(neighbour);
   }
-  if (evaluation_.contributes)
-    contributions_.push_back(Contribution{pair, evaluation_, carried_before});
 }
 
 bool ElementPairContact::assemble(const Model& model, const ModelState& state,
@@ -173,11 +210,14 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
   trial_penetration_max_ = 0.0;
   evaluation_failed_ = false;
   contributions_.clear();
+  records_.clear();
+  carried_before_.clear();
   const std::vector<CandidatePair>& candidates = broad_phase_->candidates();
 
   // 1. Evaluate every candidate. A pair that received a contact from a neighbour
-  //    after its own evaluation in this pass is evaluated again at once, so that
-  //    no Newton iteration sees a contact vanish while it crosses an element end.
+  //    after its own evaluation in this pass is evaluated again at once (its earlier
+  //    contributions superseded), so that no Newton iteration sees a contact vanish
+  //    while it crosses an element end.
   std::vector<CandidatePair> handed_to;
   std::vector<CandidatePair> revisit;
   for (const CandidatePair& pair : candidates) {
@@ -187,33 +227,50 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
       if (neighbour < pair) revisit.push_back(neighbour);
     }
   }
-  for (std::size_t k = 0; k < revisit.size() && k < 4 * candidates.size(); ++k) {
+  const std::size_t max_revisits = kMaxRevisitsPerCandidate * candidates.size();
+  for (std::size_t k = 0; k < revisit.size() && k < max_revisits; ++k) {
     const CandidatePair pair = revisit[k];
     if (!std::binary_search(candidates.begin(), candidates.end(), pair)) continue;
-    contributions_.erase(std::remove_if(contributions_.begin(), contributions_.end(),
-                                        [&](const Contribution& c) { return c.pair == pair; }),
-                         contributions_.end());
+    for (PairRecord& record : records_) {
+      if (record.pair == pair) record.count = 0;  // superseded
+    }
     handed_to.clear();
     evaluate(model, state, pair, assembly.with_tangent(), handed_to);
     revisit.insert(revisit.end(), handed_to.begin(), handed_to.end());
   }
 
-  // 2. One physical contact, one pair: among neighbouring pairs whose contact
-  //    points coincide (within the section size), keep the pair whose point lies
-  //    inside its elements (deepest if several), else the one overshooting least
-  //    (a convex element end, where the true point is the shared node).
-  //    Only contributions touching an element of p or one next to it can be its
-  //    neighbours, so they are looked up by element instead of comparing all pairs.
-  std::vector<char> kept(contributions_.size(), 1);
+  // 2. One physical contact, one pair.
+  std::vector<char> kept(contributions_.size(), 0);
+  for (const PairRecord& record : records_) {
+    std::fill_n(kept.begin() + static_cast<std::ptrdiff_t>(record.first), record.count, 1);
+  }
+  keep_one_per_contact(model, kept);
+
+  // 3. Assemble what is kept, one block per pair.
+  assemble_kept(model, kept, assembly);
+  statistics_.contact_time_s += seconds_since(start);
+  return !evaluation_failed_;
+}
+
+void ElementPairContact::keep_one_per_contact(const Model& model, std::vector<char>& kept) const {
+  // Pair of each contribution (records own contiguous ranges).
+  std::vector<const PairRecord*> owner(contributions_.size(), nullptr);
+  for (const PairRecord& record : records_) {
+    for (std::size_t i = record.first; i < record.first + record.count; ++i) owner[i] = &record;
+  }
+  // Only contributions touching an element of p or one next to it can be its
+  // neighbours, so they are looked up by element instead of comparing all pairs.
   std::unordered_map<int, std::vector<std::size_t>> by_element;
   for (std::size_t i = 0; i < contributions_.size(); ++i) {
-    by_element[contributions_[i].pair.element_a].push_back(i);
-    by_element[contributions_[i].pair.element_b].push_back(i);
+    if (!kept[i]) continue;
+    by_element[owner[i]->pair.element_a].push_back(i);
+    by_element[owner[i]->pair.element_b].push_back(i);
   }
   std::vector<std::size_t> nearby;
   for (std::size_t i = 0; i < contributions_.size(); ++i) {
+    if (!kept[i]) continue;
     nearby.clear();
-    const int element = contributions_[i].pair.element_a;
+    const int element = owner[i]->pair.element_a;
     for (const int side : {0, -1, 1}) {
       const int around = side == 0 ? element : neighbour_element(model, element, side);
       const auto found = by_element.find(around);
@@ -226,56 +283,61 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
     nearby.erase(std::unique(nearby.begin(), nearby.end()), nearby.end());
     for (const std::size_t j : nearby) {
       if (!kept[i] || !kept[j]) continue;
-      const Contribution& p = contributions_[i];
-      const Contribution& q = contributions_[j];
-      if (!neighbouring_pairs(model, p.pair, q.pair)) continue;
+      const ContactPointContribution& p = contributions_[i];
+      const ContactPointContribution& q = contributions_[j];
+      const CandidatePair& pair_p = owner[i]->pair;
+      if (p.identity != q.identity || !neighbouring_pairs(model, pair_p, owner[j]->pair)) continue;
       const double size =
-          std::max(model.section_of(model.elements[p.pair.element_a]).bounding_radius(),
-                   model.section_of(model.elements[p.pair.element_b]).bounding_radius());
-      if (p.evaluation.points.empty() || q.evaluation.points.empty() ||
-          (p.evaluation.points.front().point_a - q.evaluation.points.front().point_a).norm() >
-              size) {
-        continue;
-      }
-      const double over_p = overshoot(p.evaluation.history),
-                   over_q = overshoot(q.evaluation.history);
+          std::max(model.section_of(model.elements[pair_p.element_a]).bounding_radius(),
+                   model.section_of(model.elements[pair_p.element_b]).bounding_radius());
+      if ((p.report.point_a - q.report.point_a).norm() > size) continue;
       bool keep_p;
-      if (over_p != over_q) {
-        keep_p = over_p < over_q;
-      } else if (p.carried_before != q.carried_before) {
-        keep_p = p.carried_before;
+      if (p.overshoot != q.overshoot) {
+        keep_p = p.overshoot < q.overshoot;
+      } else if (carried_before_[i] != carried_before_[j]) {
+        keep_p = carried_before_[i] != 0;
       } else {
-        keep_p = p.evaluation.penetration >= q.evaluation.penetration;
+        keep_p = p.penetration >= q.penetration;
       }
       kept[keep_p ? j : i] = 0;
     }
   }
+}
 
-  // 3. Assemble the kept contributions.
-  for (std::size_t i = 0; i < contributions_.size(); ++i) {
-    trial_history_[key(contributions_[i].pair)].carried = kept[i] != 0;
-    if (!kept[i]) continue;
-    const Contribution& c = contributions_[i];
-    const PairEvaluation& e = c.evaluation;
-    trial_penetration_max_ = std::max(trial_penetration_max_, e.penetration);
-    const std::span<const int> dofs(e.dofs.data(), e.dof_count);
-    if (assembly.with_tangent()) {
-      assembly.add(dofs, e.residual, e.tangent);
-    } else {
-      assembly.add_residual(dofs, e.residual);
-    }
-    const Element& element_a = model.elements[c.pair.element_a];
-    const Element& element_b = model.elements[c.pair.element_b];
-    for (ContactReport report : e.points) {
+void ElementPairContact::assemble_kept(const Model& model, const std::vector<char>& kept,
+                                       SystemAssembly& assembly) {
+  for (const PairRecord& record : records_) {
+    PairHistories& histories = trial_history_[key(record.pair)];
+    bool any = false;
+    for (std::size_t i = record.first; i < record.first + record.count; ++i) {
+      const ContactPointContribution& c = contributions_[i];
+      if (c.point < static_cast<int>(histories.size())) histories[c.point].carried = kept[i] != 0;
+      if (!kept[i]) continue;
+      if (!any) {
+        pair_residual_.setZero(record.dof_count);
+        if (assembly.with_tangent()) pair_tangent_.setZero(record.dof_count, record.dof_count);
+        any = true;
+      }
+      pair_residual_ += c.residual;
+      if (assembly.with_tangent()) pair_tangent_ += c.tangent;
+      trial_penetration_max_ = std::max(trial_penetration_max_, c.penetration);
+      const Element& element_a = model.elements[record.pair.element_a];
+      const Element& element_b = model.elements[record.pair.element_b];
+      ContactReport report = c.report;
       report.beam_a = element_a.beam;
       report.element_a = element_a.index_in_beam;
       report.beam_b = element_b.beam;
       report.element_b = element_b.index_in_beam;
       trial_reports_.push_back(report);
     }
+    if (!any) continue;
+    const std::span<const int> dofs(record.dofs.data(), record.dof_count);
+    if (assembly.with_tangent()) {
+      assembly.add(dofs, pair_residual_, pair_tangent_);
+    } else {
+      assembly.add_residual(dofs, pair_residual_);
+    }
   }
-  statistics_.contact_time_s += seconds_since(start);
-  return !evaluation_failed_;
 }
 
 void ElementPairContact::commit(const Model&, const ModelState&) {
@@ -286,8 +348,9 @@ void ElementPairContact::commit(const Model&, const ModelState&) {
   }
   trial_history_ = committed_history_;
   committed_reports_ = trial_reports_;
-  for (int s = 0; s < kLocalStatusCount; ++s)
+  for (int s = 0; s < kLocalStatusCount; ++s) {
     statistics_.status_counts[s] += trial_status_counts_[s];
+  }
   statistics_.active_contacts_max =
       std::max(statistics_.active_contacts_max, static_cast<int>(committed_reports_.size()));
   statistics_.local_iterations_max =

@@ -1,28 +1,31 @@
-// Contact management shared by every element-pair formulation (docs/formulation.md §6,
-// (6.1)–(6.8); interface: docs/architecture.md "The contact interface today"): the FCL
-// broad phase, the per-pair history committed with a converged sub-step and rolled
-// back on bisection, assembly of the pair blocks, the reports and the statistics. A
-// formulation only supplies evaluate_pair():
-// (pair geometry, history) → (status, residual, tangent, contact points).
+// Contact management shared by every element-pair formulation (docs/formulation.md
+// §6, docs/architecture.md "The contact layer"): the FCL broad phase (6.1)–(6.4),
+// per-point histories committed with a converged sub-step and rolled back on
+// bisection, the hand-over of a contact across an element end, the choice of one
+// pair per physical contact (6.7)–(6.8), assembly, reports and statistics.
 //
-// Broad phase ((6.1)–(6.4)): updated at the start of every sub-step attempt, and again
-// inside the Newton iterations only when a node moved more than margin/2 since the
-// last update ((6.3); broad_phase.hpp explains why that keeps the candidate list
-// complete).
+// A formulation supplies evaluate_pair(): (pair geometry, state, the pair's point
+// histories) → (its DOFs, new point histories, and one contribution — residual,
+// tangent, report — per acting contact point). The manager never looks inside a
+// history: its layout (ContactPointHistory::values) belongs to the formulation,
+// which also transforms it when a contact moves to the neighbouring pair
+// (transfer_history()).
 //
-// Contacts sliding across element ends: history coordinates follow the layout
-// [ζ_A, θ_A, ζ_B, θ_B] (ζ ∈ [−1, 1] inside the element). A formulation may report
-// a contact slightly beyond an element end (|ζ| ≤ 1 + tolerance, the paper's
-// "possible neighbour", (6.5)). When a pair that was in contact reports its point
-// beyond an end (or outside_element), the manager hands the history to the
-// neighbouring pair beyond that end (ζ shifted by ∓2, penetrating kept; (6.6)) unless
-// that pair has a contact of its own, and evaluates it in the same pass (again, if it
-// came earlier in the candidate list), so no Newton iteration sees the contact vanish.
-// Then, among neighbouring pairs whose points coincide, exactly one is kept ((6.7),
-// (6.8)): one whose point is inside its elements, else the one overshooting least (a
-// convex element end); between equals, the pair that carried the contact before
-// keeps it (so the choice does not flip between iterations), else the deeper. So a
-// contact is neither lost nor counted twice.
+// Broad phase: updated at the start of every sub-step attempt, and again inside the
+// Newton iterations only when a node moved more than margin/2 since the last update.
+//
+// Contacts sliding across element ends. A formulation may report a point slightly
+// beyond an element end (MS-MS: |ζ| ≤ 1.1, the "possible neighbour", (6.5)). When a
+// point that acted before leaves its pair across an end (the formulation says so
+// with a HandOver: which end of A and/or B), the manager gives the point's history,
+// transformed by the formulation, to the neighbouring pair beyond that end — unless
+// that pair already has an acting history for the point — and evaluates it in the
+// same pass (again, if it came earlier in the candidate list), so no Newton iteration
+// sees the contact vanish. Then, among contributions of neighbouring pairs with the
+// same `identity` whose points on A coincide (within the larger bounding radius),
+// exactly one is kept: the smaller overshoot beyond its elements, then the one that
+// was assembled before (so the choice does not flip between iterations), then the
+// deeper one (6.8). So a contact is neither lost nor counted twice.
 #pragma once
 
 #include <array>
@@ -36,41 +39,73 @@
 #include "beams/model.hpp"
 #include "beams/model_state.hpp"
 #include "formulations/contact_formulation.hpp"
+#include "formulations/contact_settings.hpp"
 #include "formulations/search/broad_phase.hpp"
 
 namespace bc {
 
-/// Largest pair block: two 3-node elements.
+/// Largest pair block: two 3-node elements with all six DOFs per node.
 inline constexpr int kMaxPairDofs = 2 * 3 * kDofsPerNode;
 using PairVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairDofs, 1>;
 using PairMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPairDofs, kMaxPairDofs>;
 
-/// History a formulation keeps per element pair between Newton iterations and sub-steps.
-struct PairHistory {
-  Eigen::Vector4d coordinates =
-      Eigen::Vector4d::Zero();  ///< last local solution (formulation-defined)
-  bool has_coordinates = false;
-  bool penetrating = false;  ///< the pair was in contact (negative gap)
-  bool carried =
-      false;  ///< the manager assembled this pair's contact last time (set by the manager)
+/// History of one contact point of one element pair, kept between Newton iterations
+/// and sub-steps. `values` is laid out by the formulation (MS-MS: [ζ_A, θ_A, ζ_B, θ_B]).
+struct ContactPointHistory {
+  static constexpr int kValues = 6;
+  std::array<double, kValues> values{};
+  bool valid = false;    ///< values hold a previous local solution
+  bool active = false;   ///< the point acted (was in contact) at its last evaluation
+  bool carried = false;  ///< set by the manager: its contribution was assembled last time
 };
 
-/// What evaluate_pair() returns for one pair.
-struct PairEvaluation {
+/// One acting contact point of an evaluated pair.
+struct ContactPointContribution {
+  int point = 0;  ///< index within the pair (its history slot)
+  /// Points of neighbouring pairs with the same identity whose positions coincide are
+  /// one physical contact (MS-MS: 0 for its single point).
+  std::uint64_t identity = 0;
+  double overshoot = 0.0;    ///< how far its coordinates lie beyond its elements' ends (≥ 0)
+  double penetration = 0.0;  ///< ≥ 0 [m]
+  ContactReport report;      ///< beam and element fields are filled by the manager
+  PairVector residual;       ///< over the pair's DOFs
+  PairMatrix tangent;        ///< over the pair's DOFs (only when assembling the tangent)
+};
+
+/// A point that acted before and has now left its pair across an element end.
+struct HandOver {
+  int point = 0;
+  int side_a = 0;  ///< end of element A it left through: −1 (ζ = −1), +1, or 0 (not A)
+  int side_b = 0;  ///< likewise for element B
+  ContactPointHistory exit;  ///< its new history in this pair's layout
+};
+
+/// What evaluate_pair() fills for one pair (reset by the manager before each call).
+class PairEvaluation {
+ public:
   int dof_count = 0;
   std::array<int, kMaxPairDofs> dofs{};
-  PairVector residual;
-  PairMatrix tangent;
-  bool contributes = false;  ///< residual/tangent are to be assembled
-  bool failed = false;       ///< a local problem that must converge did not: bisect
-  LocalStatus status = LocalStatus::converged;  ///< the pair's (worst) local status
-  int local_iterations = 0;
-  double penetration = 0.0;  ///< ≥ 0 [m], largest over the pair's points
-  PairHistory history;       ///< to be kept for the next iteration / sub-step
-  std::vector<ContactReport>
-      points;  ///< active contact points (beam/element fields filled by the manager)
-  void reset();
+  /// The pair's new point histories, one per point slot (the formulation sizes it).
+  std::vector<ContactPointHistory> histories;
+  std::vector<HandOver> hand_overs;
+  bool failed = false;  ///< a local problem that must converge did not: bisect
+
+  /// A new contribution (residual and tangent sized to dof_count, zeroed).
+  ContactPointContribution& add_contribution(int point);
+  /// Count one local problem solved for this pair.
+  void count_local_problem(LocalStatus status, int iterations);
+
+  /// For the manager.
+  void reset(std::vector<ContactPointContribution>* sink, bool with_tangent);
+  const std::array<long, kLocalStatusCount>& status_counts() const { return status_counts_; }
+  int local_iterations_max() const { return local_iterations_max_; }
+
+ private:
+  std::vector<ContactPointContribution>* sink_ = nullptr;
+  bool with_tangent_ = true;
+  std::array<long, kLocalStatusCount> status_counts_{};
+  int local_iterations_max_ = 0;
 };
 
 class ElementPairContact : public ContactFormulation {
@@ -86,53 +121,75 @@ class ElementPairContact : public ContactFormulation {
   ContactStatistics statistics() const override { return statistics_; }
 
   const BroadPhase& broad_phase() const { return *broad_phase_; }
-  const ContactSettings& settings() const { return settings_; }
+  const ContactSettings& contact_settings() const { return settings_; }
 
-  /// Global DOF indices of the two end nodes of `element` (12 entries) into `dofs` at `offset`.
+  /// Global DOF indices of the two end nodes of `element` (12) into `dofs` at `offset`.
   static void end_node_dofs(const Model& model, int element, std::array<int, kMaxPairDofs>& dofs,
                             int offset);
+  /// Global indices of the displacement DOFs (3 per node) of every node of `element`
+  /// (ends first, then the middle node) into `dofs` at `offset`; returns the count.
+  static int displacement_dofs(const Model& model, int element, std::array<int, kMaxPairDofs>& dofs,
+                               int offset);
 
  protected:
-  /// Evaluate one candidate pair at the current state. `previous` is the pair's
-  /// history (last iteration of this sub-step, or the last converged sub-step), or
-  /// null for a new pair.
+  /// Evaluate one candidate pair at the current state.
+  /// @param previous  the pair's point histories (last iteration of this sub-step, or
+  ///                  the last converged sub-step); empty for a new pair
   virtual void evaluate_pair(const Model& model, const ModelState& state, const CandidatePair& pair,
-                             const PairHistory* previous, bool with_tangent,
+                             const std::vector<ContactPointHistory>& previous, bool with_tangent,
                              PairEvaluation& out) = 0;
+
+  /// The history `exit` of a point that left a pair through the ends `side_a`,
+  /// `side_b` (±1, or 0), re-expressed for the neighbouring pair beyond those ends;
+  /// `swapped`: the neighbour pair lists the two elements the other way round. The
+  /// default hands nothing over (formulations whose points cannot cross ends).
+  virtual std::optional<ContactPointHistory> transfer_history(const ContactPointHistory& exit,
+                                                              int side_a, int side_b,
+                                                              bool swapped) const;
 
  private:
   static std::uint64_t key(const CandidatePair& pair);
-  /// Evaluate one pair; a contributing evaluation is kept in contributions_, the
-  /// neighbour its contact was handed to (if any) appended to `handed_to`.
+  /// Evaluate one pair; its contributions are appended to contributions_, the
+  /// neighbours its contacts were handed to (if any) to `handed_to`.
   void evaluate(const Model& model, const ModelState& state, const CandidatePair& pair,
                 bool with_tangent, std::vector<CandidatePair>& handed_to);
-
-  struct Contribution {
-    CandidatePair pair;
-    PairEvaluation evaluation;
-    bool carried_before = false;  ///< the pair carried the contact at its previous evaluation
-  };
-  std::vector<Contribution> contributions_;
-  bool evaluation_failed_ = false;
-  /// Hand the history of a pair whose contact left it across an element end to the
-  /// neighbouring pair; returns the neighbour (element_a < 0 if none or if the
-  /// neighbour already carries a contact of its own).
+  /// Give the history of a point that left `pair` to the neighbouring pair; returns the
+  /// neighbour (element_a < 0 if there is none or it has an acting history of its own).
   CandidatePair hand_over(const Model& model, const CandidatePair& pair,
-                          const PairHistory& previous, const Eigen::Vector4d& exit_coordinates);
+                          const ContactPointHistory& previous, const HandOver& request);
+  /// Among contributions of neighbouring pairs that are one physical contact, keep one.
+  void keep_one_per_contact(const Model& model, std::vector<char>& kept) const;
+  void assemble_kept(const Model& model, const std::vector<char>& kept, SystemAssembly& assembly);
   void update_broad_phase(const Model& model, const ModelState& state);
+
+  /// Contributions of the current pass, and per pair its DOFs and where its
+  /// contributions start in `contributions_`.
+  struct PairRecord {
+    CandidatePair pair;
+    int dof_count = 0;
+    std::array<int, kMaxPairDofs> dofs{};
+    std::size_t first = 0, count = 0;
+  };
+  std::vector<ContactPointContribution> contributions_;
+  std::vector<PairRecord> records_;
+  std::vector<char> carried_before_;  ///< per contribution
+  bool evaluation_failed_ = false;
 
   ContactSettings settings_;
   std::unique_ptr<BroadPhase> broad_phase_;
-  std::unordered_map<std::uint64_t, PairHistory> committed_history_, trial_history_;
+  using PairHistories = std::vector<ContactPointHistory>;
+  std::unordered_map<std::uint64_t, PairHistories> committed_history_, trial_history_;
   std::vector<ContactReport> committed_reports_, trial_reports_;
   std::array<long, kLocalStatusCount> trial_status_counts_{};
   int trial_local_iterations_max_ = 0;
   double trial_penetration_max_ = 0.0;
   ContactStatistics statistics_;
   PairEvaluation evaluation_;
+  PairVector pair_residual_;
+  PairMatrix pair_tangent_;
 };
 
-/// Default broad-phase margin of a model: the largest section bounding radius (6.4).
+/// Default broad-phase margin of a model (6.4): the largest section bounding radius.
 double default_contact_margin(const Model& model);
 
 }  // namespace bc

@@ -2,6 +2,7 @@
 //   beamcontact run SCENE [--out DIR] [--formulation F] [--penalty EPS] [--no-vtk] [--quiet]
 //   beamcontact check SCENE...
 //   beamcontact suite NAME [--results DIR] [--runs DIR]
+//   beamcontact formulations [--markdown]
 // Exit codes (kExit* below, listed in --help): 0 success, 1 a run did not converge,
 // 2 bad input (scene file or command line), 3 an output could not be written,
 // 4 internal error.
@@ -18,6 +19,7 @@
 #include "benchmarks/harness/scene.hpp"
 #include "benchmarks/harness/suite.hpp"
 #include "formulations/contact_factory.hpp"
+#include "formulations/registry.hpp"
 
 namespace {
 
@@ -36,12 +38,6 @@ constexpr const char* kExitCodeHelp =
     "     BEAMCONTACT_DATA_DIR (nothing is written)\n"
     "  3  an output file or folder could not be written (permissions, full disk)\n"
     "  4  internal error (please report it with the scene)";
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text;
-}
 
 struct RunArguments {
   std::string scene_file;
@@ -89,6 +85,28 @@ int check_command(const std::vector<std::string>& files) {
   return kExitSuccess;
 }
 
+int formulations_command(bool markdown) {
+  if (markdown) {
+    std::fputs(bc::formulation_support_table().c_str(), stdout);
+    return kExitSuccess;
+  }
+  for (const bc::FormulationEntry& entry : bc::formulation_registry()) {
+    std::printf("%s", entry.name.c_str());
+    for (const std::string& alias : entry.aliases) std::printf(" (%s)", alias.c_str());
+    std::printf(": %s\n", entry.summary.c_str());
+    std::printf("  sections: %s\n  crossing angles: %s\n  points per pair: %s\n",
+                entry.capability.sections.c_str(), entry.capability.crossing_angles.c_str(),
+                entry.capability.points_per_pair.c_str());
+    std::printf("  penalty [%s]; settings in [contact.%s]:", entry.capability.penalty_unit.c_str(),
+                entry.name.c_str());
+    for (const std::string_view key : entry.setting_keys) {
+      std::printf(" %.*s", static_cast<int>(key.size()), key.data());
+    }
+    std::printf("\n  maths: %s\n", entry.documentation.c_str());
+  }
+  return kExitSuccess;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -111,10 +129,11 @@ int main(int argc, char** argv) {
           [](std::string& name) -> std::string {
             const std::vector<std::string>& names = bc::known_formulations();
             if (std::find(names.begin(), names.end(), name) != names.end()) return {};
-            return "unknown formulation '" + name + "' (registered: " + joined(names) + ")";
+            return "unknown formulation '" + name +
+                   "' (registered: " + bc::formulation_names_with_aliases() + ")";
           },
           "FORMULATION"))
-      ->option_text("one of: " + joined(bc::known_formulations()));
+      ->option_text("one of: " + bc::formulation_names_with_aliases());
   run->add_option("--penalty", run_arguments.penalty,
                   "penalty parameter, overrides the scene (> 0; units of the formulation)");
   run->add_flag("--no-vtk", run_arguments.no_vtk, "do not write ParaView files");
@@ -133,6 +152,12 @@ int main(int argc, char** argv) {
   suite->add_option("--results", results_dir, "folder for tables and figures");
   suite->add_option("--runs", runs_dir, "folder for the individual runs");
 
+  bool markdown = false;
+  CLI::App* formulations = app.add_subcommand(
+      "formulations", "list the registered contact formulations and what each supports");
+  formulations->add_flag("--markdown", markdown,
+                         "print the support table as Markdown (as in README.md)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -142,6 +167,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(run_arguments);
     if (*check) return check_command(check_files);
+    if (*formulations) return formulations_command(markdown);
     if (*suite) {
       return bc::run_suite(suite_name, bc::data_directory(), results_dir, runs_dir)
                  ? kExitSuccess

@@ -29,6 +29,9 @@ struct OutputTimer {
 namespace fs = std::filesystem;
 
 constexpr int kCsvDigits = 15;
+constexpr const char* kContactsHeader =
+    "substep,time,beam_a,element_a,beam_b,element_b,point,zeta_a,theta_a,zeta_b,theta_b,gap,fx,"
+    "fy,fz,x,y,z,status,local_iterations";
 constexpr int kVtuDigits = 10;
 
 constexpr int kVtkVertex = 1;
@@ -87,6 +90,12 @@ class CsvRow {
     return *this;
   }
   CsvRow& vector(const Vec3& v) { return number(v.x()).number(v.y()).number(v.z()); }
+  /// An empty field when the value does not apply.
+  CsvRow& optional_number(const std::optional<double>& value) {
+    if (value) return number(*value);
+    separate();
+    return *this;
+  }
   CsvRow& integer(long value) {
     separate();
     text_ += std::to_string(value);
@@ -308,16 +317,17 @@ void RunRecorder::record_substep(const SubstepRecord& record, const ModelState& 
         .integer(contact.element_a)
         .text(model.beams[contact.beam_b].name)
         .integer(contact.element_b)
+        .integer(contact.point)
         .number(contact.zeta_a)
-        .number(contact.theta_a)
+        .optional_number(contact.theta_a)
         .number(contact.zeta_b)
-        .number(contact.theta_b)
+        .optional_number(contact.theta_b)
         .number(contact.gap)
         .vector(contact.force_on_a)
+        .vector(contact.point_a)
         .text(std::string(to_string(contact.status)))
         .integer(contact.local_iterations);
-    const long nonfinite_points =
-        count_nonfinite(contact.point_a) + count_nonfinite(contact.point_b);
+    const long nonfinite_points = count_nonfinite(contact.point_b);
     if (row.nonfinite() + nonfinite_points > 0) {
       nonfinite_dropped_ += row.nonfinite() + nonfinite_points;
       continue;
@@ -361,10 +371,7 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   }
   write_file_atomically(output_dir_ / "monitors.csv", join_csv(monitor_header, monitor_rows_));
   if (formulation_) {
-    write_file_atomically(output_dir_ / "contacts.csv",
-                          join_csv("substep,time,beam_a,element_a,beam_b,element_b,zeta_a,theta_a,"
-                                   "zeta_b,theta_b,gap,fx,fy,fz,status,local_iterations",
-                                   contact_rows_));
+    write_file_atomically(output_dir_ / "contacts.csv", join_csv(kContactsHeader, contact_rows_));
   }
 
   const auto finite_or_null = [this](double value) -> nlohmann::ordered_json {
@@ -405,6 +412,9 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
           : iterations_sum / static_cast<double>(iterations_per_substep_.size());
   if (contact_statistics != nullptr) {
     const ContactStatistics& statistics = *contact_statistics;
+    nlohmann::ordered_json used = nlohmann::ordered_json::object();
+    for (const auto& [key, value] : contact_settings_) used[key] = value;
+    summary["contact_settings"] = std::move(used);
     summary["max_penetration"] = finite_or_null(statistics.max_penetration);
     summary["active_contacts_max"] = statistics.active_contacts_max;
     summary["local_iterations_max"] = statistics.local_iterations_max;

@@ -20,9 +20,13 @@
 //   monitors.csv   time, then per monitor M: M.ux..M.uz (x⁰ − X [m]), M.rx..M.rz (total
 //                  rotation vector [rad]), M.fx..M.fz (reaction force [N]), M.mx..M.mz
 //                  (reaction moment [N m]); a row of zeros at time 0, then one per sub-step.
-//   contacts.csv   substep,time,beam_a,element_a,beam_b,element_b,zeta_a,theta_a,zeta_b,
-//                  theta_b,gap,fx,fy,fz,status,local_iterations   (only with a formulation;
-//                  beams by name, elements by index within the beam, force on beam A)
+//   contacts.csv   substep,time,beam_a,element_a,beam_b,element_b,point,zeta_a,theta_a,zeta_b,
+//                  theta_b,gap,fx,fy,fz,x,y,z,status,local_iterations   (only with a
+//                  formulation; one row per active contact point: beams by name, elements by
+//                  index within the beam, `point` its index within the element pair, ζ the
+//                  convective (centerline) coordinate on each element, θ around the section
+//                  (empty for centerline formulations), force on beam A, x,y,z the contact
+//                  point on A)
 //   vtk/step_<k:05>.vtu and results.pvd (only when scene.output.vtk): see write_vtu below.
 //
 // Numbers in CSV files are written with 15 significant digits, in VTU files with 10.
@@ -87,6 +91,11 @@ class RunRecorder {
   void finish(const SolveResult& result, const ContactStatistics* contact_statistics,
               double wall_time_s);
 
+  /// The settings the contact formulation runs with, for summary.json.
+  void set_contact_settings(std::vector<std::pair<std::string, std::string>> used) {
+    contact_settings_ = std::move(used);
+  }
+
   const std::filesystem::path& output_dir() const { return output_dir_; }
   /// Non-finite values dropped so far (see the file comment).
   long nonfinite_values_dropped() const { return nonfinite_dropped_; }
@@ -130,6 +139,7 @@ class RunRecorder {
   std::vector<WrittenFile> vtk_files_;
   std::optional<Snapshot> pending_last_;  ///< last sub-step, when vtk_every skipped it
   long nonfinite_dropped_ = 0;
+  std::vector<std::pair<std::string, std::string>> contact_settings_;
   bool finished_ = false;
   double output_time_s_ = 0.0;
 };

@@ -10,6 +10,7 @@
 
 #include "benchmarks/harness/run_output.hpp"
 #include "formulations/contact_factory.hpp"
+#include "formulations/registry.hpp"
 
 namespace bc {
 namespace {
@@ -39,20 +40,35 @@ class ProgressLine {
 }  // namespace
 
 void apply_run_options(Scene& scene, const RunOptions& options) {
-  if (options.formulation) scene.contact.formulation = *options.formulation;
+  const std::string file = scene.source.string();
+  if (options.formulation) {
+    const FormulationEntry* entry = find_formulation(*options.formulation);
+    if (*options.formulation != "none" && entry == nullptr) {
+      throw SceneError(file, "--formulation",
+                       "unknown formulation '" + *options.formulation +
+                           "'; registered: " + formulation_names_with_aliases());
+    }
+    scene.contact.formulation = entry == nullptr ? "none" : entry->name;
+  }
   if (options.penalty) {
     if (!(*options.penalty > 0.0) || !std::isfinite(*options.penalty)) {
-      throw SceneError(
-          scene.source.string(), "--penalty",
-          "expected a finite penalty > 0 [N/m], found " + std::to_string(*options.penalty));
+      throw SceneError(file, "--penalty",
+                       "expected a finite penalty > 0 (in the formulation's unit), found " +
+                           std::to_string(*options.penalty));
     }
-    scene.contact.penalty = *options.penalty;
+    // The selected formulation's own penalty, in its own unit (N/m for msms and ptp).
+    if (scene.contact.formulation != "none") {
+      scene.contact.tables[scene.contact.formulation]["penalty"] =
+          SettingValue{*options.penalty, 0};
+    }
   }
   if (options.vtk) scene.output.vtk = *options.vtk;
   try {
-    make_contact_formulation(scene.model, scene.contact);
+    check_contact_settings(scene.model, scene.contact);
+  } catch (const ContactSettingsError& error) {
+    throw SceneError(file, error.key(), error.message());
   } catch (const std::invalid_argument& error) {
-    throw SceneError(scene.source.string(), "contact", error.what());
+    throw SceneError(file, "contact", error.what());
   }
 }
 
@@ -67,6 +83,7 @@ RunOutcome run_scene(Scene scene, const RunOptions& options) {
   outcome.output_dir = options.output_dir;
 
   RunRecorder recorder(scene, options.output_dir, scene.contact.formulation);
+  if (contact) recorder.set_contact_settings(contact->settings_used());
   ProgressLine progress(scene.name, options.progress);
   int total_iterations = 0;
   SolveObserver observer;

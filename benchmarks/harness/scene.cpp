@@ -29,6 +29,9 @@
 #include <utility>
 #include <vector>
 
+#include "formulations/contact_factory.hpp"
+#include "formulations/registry.hpp"
+
 namespace bc {
 
 namespace {
@@ -49,8 +52,6 @@ SceneError::SceneError(const std::string& file, const std::string& key, const st
 namespace {
 
 constexpr std::array<std::string_view, 6> kDofNames{"ux", "uy", "uz", "rx", "ry", "rz"};
-constexpr std::array<std::string_view, 5> kFormulations{"none", "msms", "point_to_point",
-                                                        "line_to_line", "node_to_surface"};
 
 std::string format_number(double value) {
   std::ostringstream out;
@@ -100,42 +101,22 @@ std::string line_suffix(const toml::source_region& where) {
   return " (line " + std::to_string(where.begin.line) + ")";
 }
 
-/// Levenshtein distance, for "did you mean" hints on misspelt keys.
-int edit_distance(std::string_view a, std::string_view b) {
-  std::vector<int> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    int diagonal = row[0];
-    row[0] = static_cast<int>(i);
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const int above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
 /// Read access to one TOML table with its path ("step[0].motion[2]") for messages.
 /// Construction rejects every key that is not in `allowed`.
 class TableReader {
  public:
   TableReader(const std::string& file, const toml::table& table, std::string path,
               std::initializer_list<std::string_view> allowed)
+      : TableReader(file, table, std::move(path), std::vector<std::string_view>(allowed)) {}
+
+  TableReader(const std::string& file, const toml::table& table, std::string path,
+              const std::vector<std::string_view>& allowed)
       : file_(file), table_(table), path_(std::move(path)) {
     for (auto&& [key, value] : table_) {
       const std::string_view name = key.str();
       if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
       std::string message = "unknown key " + in_quotes(name);
-      std::string_view closest;
-      int closest_distance = 3;
-      for (const std::string_view candidate : allowed) {
-        const int distance = edit_distance(name, candidate);
-        if (distance < closest_distance) {
-          closest_distance = distance;
-          closest = candidate;
-        }
-      }
+      const std::string_view closest = closest_name(name, allowed);
       if (!closest.empty()) message += " (did you mean " + in_quotes(closest) + "?)";
       message += "; allowed keys here: " + join(allowed);
       throw SceneError(file_, key_path(name), message + line_suffix(key.source()));
@@ -882,37 +863,69 @@ void SceneBuilder::read_steps(const TableReader& root) {
 void SceneBuilder::read_contact(const TableReader& root) {
   const toml::table* table = root.table("contact");
   if (table == nullptr) return;
-  const TableReader reader(file, *table, "contact",
-                           {"formulation", "penalty", "penalty_rule", "margin", "local_tolerance",
-                            "local_max_iterations", "line_to_line_gauss_points",
-                            "node_to_surface_points_zeta", "node_to_surface_points_theta"});
+  std::vector<std::string_view> allowed{"formulation", "penalty", "penalty_rule", "margin"};
+  for (const FormulationEntry& entry : formulation_registry()) allowed.push_back(entry.name);
+  const TableReader reader(file, *table, "contact", allowed);
   ContactSettings& contact = scene.contact;
-  contact.formulation = reader.string("formulation").value_or("none");
-  if (std::find(kFormulations.begin(), kFormulations.end(), contact.formulation) ==
-      kFormulations.end()) {
-    reader.fail("formulation", "unknown formulation " + in_quotes(contact.formulation) +
-                                   "; expected one of " + join(kFormulations));
+  // The formulation first: an unknown name is reported before any parameter.
+  const std::string name = reader.string("formulation").value_or("none");
+  if (name != "none") {
+    const FormulationEntry* entry = find_formulation(name);
+    if (entry == nullptr) {
+      std::vector<std::string> names = accepted_formulation_names();
+      const std::vector<std::string_view> views(names.begin(), names.end());
+      const std::string_view closest = closest_name(name, views);
+      reader.fail("formulation",
+                  "unknown formulation " + in_quotes(name) +
+                      (closest.empty() ? "" : " (did you mean " + in_quotes(closest) + "?)") +
+                      "; registered: " + formulation_names_with_aliases());
+    }
+    contact.formulation = entry->name;
   }
   if (const std::optional<double> penalty = reader.number("penalty")) {
     reader.require("penalty", *penalty > 0.0, "a penalty > 0", *penalty);
     contact.penalty = *penalty;
-  } else if (contact.formulation != "none") {
-    reader.fail_missing("penalty",
-                        "a number > 0 for formulation " + in_quotes(contact.formulation));
   }
-  reader.string("penalty_rule");  // documentation only: type-checked, not stored
+  contact.penalty_rule = reader.string("penalty_rule").value_or("");
   contact.margin = reader.number("margin").value_or(contact.margin);
-  contact.local_tolerance = reader.number("local_tolerance").value_or(contact.local_tolerance);
-  reader.require("local_tolerance", contact.local_tolerance > 0.0, "a number > 0",
-                 contact.local_tolerance);
-  contact.local_max_iterations =
-      reader.bounded_integer("local_max_iterations", contact.local_max_iterations, 1, 100000);
-  contact.line_to_line_gauss_points =
-      reader.bounded_integer("line_to_line_gauss_points", contact.line_to_line_gauss_points, 1, 64);
-  contact.node_to_surface_points_zeta = reader.bounded_integer(
-      "node_to_surface_points_zeta", contact.node_to_surface_points_zeta, 1, 10000);
-  contact.node_to_surface_points_theta = reader.bounded_integer(
-      "node_to_surface_points_theta", contact.node_to_surface_points_theta, 1, 10000);
+  for (const FormulationEntry& entry : formulation_registry()) {
+    const toml::table* own = reader.table(entry.name);
+    if (own == nullptr) continue;
+    FormulationTable& values = contact.tables[entry.name];
+    for (auto&& [key, node] : *own) {
+      SettingValue value;
+      value.line = static_cast<int>(node.source().begin.line);
+      if (node.is_boolean()) {
+        value.value = node.as_boolean()->get();
+      } else if (node.is_integer()) {
+        value.value = static_cast<long long>(node.as_integer()->get());
+      } else if (node.is_floating_point()) {
+        value.value = node.as_floating_point()->get();
+      } else if (node.is_string()) {
+        value.value = node.as_string()->get();
+      } else {
+        throw SceneError(file, "contact." + entry.name + "." + std::string(key.str()),
+                         "expected a number, a boolean or a string, found " + type_name(node) +
+                             line_suffix(node.source()));
+      }
+      values[std::string(key.str())] = value;
+    }
+  }
+  if (contact.formulation != "none" && contact.penalty == 0.0) {
+    const auto own = contact.tables.find(contact.formulation);
+    if (own == contact.tables.end() || own->second.count("penalty") == 0) {
+      reader.fail_missing("penalty", "a number > 0 for formulation " +
+                                         in_quotes(contact.formulation) +
+                                         ", or penalty in [contact." + contact.formulation + "]");
+    }
+  }
+  try {
+    check_contact_settings(scene.model, contact);
+  } catch (const ContactSettingsError& error) {
+    throw SceneError(file, error.key(), error.message());
+  } catch (const std::invalid_argument& error) {
+    throw SceneError(file, "contact", error.what());
+  }
 }
 
 void SceneBuilder::read_output(const TableReader& root) {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "beams/model.hpp"
-#include "formulations/contact_formulation.hpp"
+#include "formulations/contact_settings.hpp"
 
 namespace bc {
 

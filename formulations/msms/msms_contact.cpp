@@ -2,6 +2,10 @@
 
 #include "formulations/msms/msms_pair_kernel.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
 namespace bc {
 
 ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& state,
@@ -18,52 +22,92 @@ ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& 
   return nodes;
 }
 
-MsmsContact::MsmsContact(const Model& model, const ContactSettings& settings)
-    : ElementPairContact(model, settings) {
-  options_.tolerance = settings.local_tolerance;
-  options_.max_iterations = settings.local_max_iterations;
-  // Report points slightly beyond an element end as contacts ("possible
-  // neighbours"); the manager decides which pair carries them.
-  options_.zeta_tolerance = kPossibleNeighbourZeta;
+MsmsSettings read_msms_settings(const Model&, const ContactSettings& settings,
+                                const SettingsReader& reader) {
+  MsmsSettings msms;
+  msms.penalty = choose_penalty(settings, reader, "msms", 1.0, "");
+  msms.local.tolerance =
+      reader.number_in("local_tolerance", msms.local.tolerance, 0.0, 1e-2, true, false);
+  msms.local.max_iterations =
+      reader.integer_in("local_max_iterations", msms.local.max_iterations, 1, 100000);
+  // Points slightly beyond an element end act as contacts ("possible neighbours",
+  // (6.5)); the manager decides which pair carries them.
+  msms.local.zeta_tolerance = kPossibleNeighbourZeta;
+  return msms;
 }
 
+MsmsContact::MsmsContact(const Model& model, const ContactSettings& settings, MsmsSettings msms,
+                         SettingsUsed used)
+    : ElementPairContact(model, settings), settings_(std::move(msms)), used_(std::move(used)) {}
+
+namespace {
+
+// History layout of the MS-MS point: values[0..3] = c = [ζ_A, θ_A, ζ_B, θ_B].
+Eigen::Vector4d coordinates_of(const ContactPointHistory& history) {
+  return Eigen::Vector4d(history.values[0], history.values[1], history.values[2],
+                         history.values[3]);
+}
+
+void store_coordinates(const Eigen::Vector4d& c, ContactPointHistory& history) {
+  for (int k = 0; k < 4; ++k) history.values[k] = c[k];
+}
+
+// How far the point lies beyond its elements' ends (6.7).
+double overshoot(const Eigen::Vector4d& c) {
+  return std::max({0.0, std::abs(c[0]) - 1.0, std::abs(c[2]) - 1.0});
+}
+
+int side_of(double zeta) { return zeta > 1.0 ? 1 : (zeta < -1.0 ? -1 : 0); }
+
+}  // namespace
+
 void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
-                                const CandidatePair& pair, const PairHistory* previous,
-                                bool with_tangent, PairEvaluation& out) {
+                                const CandidatePair& pair,
+                                const std::vector<ContactPointHistory>& previous, bool with_tangent,
+                                PairEvaluation& out) {
   const ElementSurfaceNodes a = element_surface_nodes(model, state, pair.element_a);
   const ElementSurfaceNodes b = element_surface_nodes(model, state, pair.element_b);
-  const bool has_history = previous != nullptr && previous->has_coordinates;
-  const Eigen::Vector4d start = has_history ? previous->coordinates : msms_initial_guess(a, b);
-  const bool was_penetrating = has_history && previous->penetrating;
+  const bool has_history = !previous.empty() && previous.front().valid;
+  const Eigen::Vector4d start =
+      has_history ? coordinates_of(previous.front()) : msms_initial_guess(a, b);
+  const bool was_penetrating = has_history && previous.front().active;
 
   MsmsPairResult result;
-  msms_pair_kernel(a, b, settings().penalty, start, was_penetrating, options_, with_tangent,
-                   result);
+  msms_pair_kernel(a, b, settings_.penalty.value, start, was_penetrating, settings_.local,
+                   with_tangent, result);
   const MsmsLocalSolution& local = result.local;
 
-  out.status = local.status;
-  out.local_iterations = local.iterations;
+  out.count_local_problem(local.status, local.iterations);
   out.dof_count = 24;
   end_node_dofs(model, pair.element_a, out.dofs, 0);
   end_node_dofs(model, pair.element_b, out.dofs, 12);
+  out.histories.assign(1, ContactPointHistory{});
+  ContactPointHistory& history = out.histories.front();
 
   if (local.status == LocalStatus::not_converged ||
       local.status == LocalStatus::intersection_root) {
     // Keep the old start; a pair that was in contact must be resolved.
-    if (previous != nullptr) out.history = *previous;
+    if (!previous.empty()) history = previous.front();
     out.failed = was_penetrating;
     return;
   }
-  out.history.coordinates = local.c;
-  out.history.has_coordinates = true;
-  out.history.penetrating = result.active;
+  store_coordinates(local.c, history);
+  history.valid = true;
+  history.active = result.active;
+  // A contact that left the elements (or is about to: a point slightly beyond an
+  // end) is offered to the neighbouring pair beyond that end.
+  if (local.status == LocalStatus::outside_element || (result.active && overshoot(local.c) > 0.0)) {
+    out.hand_overs.push_back(HandOver{0, side_of(local.c[0]), side_of(local.c[2]), history});
+  }
   if (!result.active) return;
 
-  out.contributes = true;
-  out.residual = result.residual;
-  if (with_tangent) out.tangent = result.tangent;
-  out.penetration = std::max(0.0, -local.gap);
-  ContactReport report;
+  ContactPointContribution& contribution = out.add_contribution(0);
+  contribution.identity = 0;
+  contribution.overshoot = overshoot(local.c);
+  contribution.penetration = std::max(0.0, -local.gap);
+  contribution.residual = result.residual;
+  if (with_tangent) contribution.tangent = result.tangent;
+  ContactReport& report = contribution.report;
   report.zeta_a = local.c[0];
   report.theta_a = local.c[1];
   report.zeta_b = local.c[2];
@@ -74,7 +118,35 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
   report.force_on_a = result.force_on_a;
   report.status = local.status;
   report.local_iterations = local.iterations;
-  out.points.push_back(report);
+}
+
+std::optional<ContactPointHistory> MsmsContact::transfer_history(const ContactPointHistory& exit,
+                                                                 int side_a, int side_b,
+                                                                 bool swapped) const {
+  ContactPointHistory moved = exit;
+  moved.values[0] -= 2.0 * side_a;
+  moved.values[2] -= 2.0 * side_b;
+  if (swapped) {
+    std::swap(moved.values[0], moved.values[2]);
+    std::swap(moved.values[1], moved.values[3]);
+  }
+  return moved;
+}
+
+FormulationEntry msms_formulation_entry() {
+  FormulationEntry entry;
+  entry.name = "msms";
+  entry.aliases = {"ms-ms"};
+  entry.summary =
+      "master-surface to master-surface, one point per element pair (Gay Neto, Pimenta & "
+      "Wriggers 2016)";
+  entry.documentation = "docs/formulation.md §4–§6";
+  entry.capability = {"superellipse n ≥ 2 (circle, ellipse, near-rectangle)",
+                      "all; near-parallel pairs act on one point (reported near_parallel)", "1",
+                      "N/m"};
+  entry.setting_keys = {"penalty", "local_tolerance", "local_max_iterations"};
+  bind_formulation<MsmsContact>(entry, &read_msms_settings);
+  return entry;
 }
 
 }  // namespace bc

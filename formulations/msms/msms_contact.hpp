@@ -17,6 +17,7 @@
 #include "formulations/element_pair_contact.hpp"
 #include "formulations/msms/beam_surface.hpp"
 #include "formulations/msms/msms_local_problem.hpp"
+#include "formulations/registry.hpp"
 
 namespace bc {
 
@@ -26,17 +27,37 @@ ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& 
 /// How far beyond an element end (in ζ) a contact point is still reported (ζ_pn of (6.5)).
 inline constexpr double kPossibleNeighbourZeta = 0.1;
 
+/// Settings of [contact.msms].
+struct MsmsSettings {
+  PenaltyChoice penalty;  ///< ε [N/m]: [contact.msms] penalty, else [contact] penalty
+  MsmsLocalOptions local;
+};
+
+/// Read [contact.msms] (keys: penalty, local_tolerance, local_max_iterations).
+MsmsSettings read_msms_settings(const Model& model, const ContactSettings& settings,
+                                const SettingsReader& reader);
+
 class MsmsContact final : public ElementPairContact {
  public:
-  MsmsContact(const Model& model, const ContactSettings& settings);
+  MsmsContact(const Model& model, const ContactSettings& settings, MsmsSettings msms,
+              SettingsUsed used);
   std::string_view name() const override { return "msms"; }
+  SettingsUsed settings_used() const override { return used_; }
 
  protected:
   void evaluate_pair(const Model& model, const ModelState& state, const CandidatePair& pair,
-                     const PairHistory* previous, bool with_tangent, PairEvaluation& out) override;
+                     const std::vector<ContactPointHistory>& previous, bool with_tangent,
+                     PairEvaluation& out) override;
+  /// ζ shifted by ∓2 across the end it left through, A and B swapped with the pair (6.6).
+  std::optional<ContactPointHistory> transfer_history(const ContactPointHistory& exit, int side_a,
+                                                      int side_b, bool swapped) const override;
 
  private:
-  MsmsLocalOptions options_;
+  MsmsSettings settings_;
+  SettingsUsed used_;
 };
+
+/// The registry entry of MS-MS (formulations/registry.cpp).
+FormulationEntry msms_formulation_entry();
 
 }  // namespace bc

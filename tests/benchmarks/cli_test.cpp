@@ -571,3 +571,26 @@ TEST(CliTest, SummaryRecordsTheProgramAndTheMachine) {
 }
 
 }  // namespace
+
+namespace {
+
+// README.md's support table is the registry's, as printed by the program.
+TEST(CliTest, TheReadmeSupportTableIsTheRegistryTable) {
+  const Sandbox sandbox;
+  const CliRun run = run_cli(sandbox, {"formulations", "--markdown"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string readme = read_text(fs::path(BEAMCONTACT_SOURCE_DIR) / "README.md");
+  const std::string begin = "<!-- formulations:begin -->\n";
+  const std::size_t from = readme.find(begin);
+  const std::size_t to = readme.find("<!-- formulations:end -->");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  EXPECT_EQ(readme.substr(from + begin.size(), to - from - begin.size()), run.out)
+      << "regenerate the block in README.md with: build/bin/beamcontact formulations --markdown";
+  EXPECT_NE(run.out.find("| `msms` |"), std::string::npos);
+  const CliRun listing = run_cli(sandbox, {"formulations"});
+  EXPECT_EQ(listing.exit_code, 0);
+  EXPECT_NE(listing.out.find("[contact.msms]"), std::string::npos) << listing.out;
+}
+
+}  // namespace

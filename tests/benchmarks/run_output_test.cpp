@@ -252,9 +252,9 @@ TEST(RunRecorder, CsvHeadersAreExactAndRowsAreCounted) {
   const std::vector<std::string> contacts = read_lines(dir / "contacts.csv");
   ASSERT_EQ(contacts.size(), 1u + 0u + 1u + 2u);
   EXPECT_EQ(contacts[0],
-            "substep,time,beam_a,element_a,beam_b,element_b,zeta_a,theta_a,zeta_b,theta_b,gap,"
-            "fx,fy,fz,status,local_iterations");
-  for (std::size_t r = 1; r < contacts.size(); ++r) EXPECT_EQ(split_csv(contacts[r]).size(), 16u);
+            "substep,time,beam_a,element_a,beam_b,element_b,point,zeta_a,theta_a,zeta_b,theta_b,"
+            "gap,fx,fy,fz,x,y,z,status,local_iterations");
+  for (std::size_t r = 1; r < contacts.size(); ++r) EXPECT_EQ(split_csv(contacts[r]).size(), 20u);
 }
 
 TEST(RunRecorder, MonitorRowsHoldDisplacementRotationAndReactions) {
@@ -299,7 +299,9 @@ TEST(RunRecorder, ContactRowsNameBeamsAndStatus) {
   const Model& model = scene.model;
   const fs::path dir = fresh_directory("contacts");
   RunRecorder recorder(scene, dir, "point_to_point");
-  const ContactReport contact = make_contact(1, -2.5e-5, LocalStatus::near_parallel);
+  ContactReport contact = make_contact(1, -2.5e-5, LocalStatus::near_parallel);
+  contact.point = 2;
+  contact.theta_b.reset();  // e.g. a centerline formulation on B
   recorder.record_substep({1, 0.125, 2, true, 0}, initial_state(model),
                           std::vector<NodeReaction>(model.nodes.size()), {contact});
   recorder.finish(converged_result(1, 0.125), nullptr, 0.1);
@@ -307,23 +309,27 @@ TEST(RunRecorder, ContactRowsNameBeamsAndStatus) {
   const std::vector<std::string> rows = read_lines(dir / "contacts.csv");
   ASSERT_EQ(rows.size(), 2u);
   const std::vector<std::string> f = split_csv(rows[1]);
-  ASSERT_EQ(f.size(), 16u);
+  ASSERT_EQ(f.size(), 20u);
   EXPECT_EQ(f[0], "1");
   EXPECT_DOUBLE_EQ(field_value(f[1]), 0.125);
   EXPECT_EQ(f[2], "lower");
   EXPECT_EQ(f[3], "1");
   EXPECT_EQ(f[4], "upper");
   EXPECT_EQ(f[5], "0");
-  EXPECT_DOUBLE_EQ(field_value(f[6]), contact.zeta_a);
-  EXPECT_DOUBLE_EQ(field_value(f[7]), contact.theta_a);
-  EXPECT_DOUBLE_EQ(field_value(f[8]), contact.zeta_b);
-  EXPECT_DOUBLE_EQ(field_value(f[9]), contact.theta_b);
-  EXPECT_DOUBLE_EQ(field_value(f[10]), contact.gap);
-  EXPECT_DOUBLE_EQ(field_value(f[11]), contact.force_on_a.x());
-  EXPECT_DOUBLE_EQ(field_value(f[12]), contact.force_on_a.y());
-  EXPECT_DOUBLE_EQ(field_value(f[13]), contact.force_on_a.z());
-  EXPECT_EQ(f[14], std::string(to_string(LocalStatus::near_parallel)));
-  EXPECT_EQ(f[15], "7");
+  EXPECT_EQ(f[6], "2");
+  EXPECT_DOUBLE_EQ(field_value(f[7]), contact.zeta_a);
+  EXPECT_DOUBLE_EQ(field_value(f[8]), *contact.theta_a);
+  EXPECT_DOUBLE_EQ(field_value(f[9]), contact.zeta_b);
+  EXPECT_EQ(f[10], "");  // no θ on B: an empty field, never NaN
+  EXPECT_DOUBLE_EQ(field_value(f[11]), contact.gap);
+  EXPECT_DOUBLE_EQ(field_value(f[12]), contact.force_on_a.x());
+  EXPECT_DOUBLE_EQ(field_value(f[13]), contact.force_on_a.y());
+  EXPECT_DOUBLE_EQ(field_value(f[14]), contact.force_on_a.z());
+  EXPECT_DOUBLE_EQ(field_value(f[15]), contact.point_a.x());
+  EXPECT_DOUBLE_EQ(field_value(f[16]), contact.point_a.y());
+  EXPECT_DOUBLE_EQ(field_value(f[17]), contact.point_a.z());
+  EXPECT_EQ(f[18], std::string(to_string(LocalStatus::near_parallel)));
+  EXPECT_EQ(f[19], "7");
 }
 
 TEST(RunRecorder, SummaryHasEveryKeyWithItsType) {

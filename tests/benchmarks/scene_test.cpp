@@ -533,10 +533,12 @@ max_iterations = 7
 residual_tolerance = 1e-3
 
 [contact]
-formulation = "line_to_line"
+formulation = "ms-ms"
 penalty = 5
-line_to_line_gauss_points = 3
 penalty_rule = "by hand"
+
+[contact.msms]
+local_max_iterations = 3
 
 [output]
 vtk = false
@@ -546,9 +548,12 @@ surface_points_theta = 12
   EXPECT_EQ(scene.model.monitors.at(0).node, 3);
   EXPECT_EQ(scene.model.solver.max_iterations, 7);
   EXPECT_EQ(scene.model.solver.residual_tolerance, 1e-3);
-  EXPECT_EQ(scene.contact.formulation, "line_to_line");
+  EXPECT_EQ(scene.contact.formulation, "msms");  // the alias is resolved
   EXPECT_EQ(scene.contact.penalty, 5.0);
-  EXPECT_EQ(scene.contact.line_to_line_gauss_points, 3);
+  EXPECT_EQ(scene.contact.penalty_rule, "by hand");
+  const SettingValue& iterations = scene.contact.tables.at("msms").at("local_max_iterations");
+  EXPECT_EQ(std::get<long long>(iterations.value), 3);
+  EXPECT_GT(iterations.line, 0);
   EXPECT_FALSE(scene.output.vtk);
   EXPECT_EQ(scene.output.surface_points_theta, 12);
 }
@@ -861,6 +866,27 @@ TEST(SceneErrors, ContactSettings) {
                      "missing required key 'penalty'");
   expect_scene_error(kBase + "\n[contact]\nformulation = \"mortar\"\npenalty = 1.0\n",
                      "contact.formulation", "unknown formulation 'mortar'");
+  // The name is checked before any parameter.
+  expect_scene_error(kBase + "\n[contact]\nformulation = \"msmss\"\npenalty = -1.0\n",
+                     "contact.formulation", "(did you mean 'msms'?)");
+  // A formulation's own table: keys, types and ranges, with "did you mean".
+  const std::string msms = kBase + "\n[contact]\nformulation = \"msms\"\npenalty = 1e9\n";
+  expect_scene_error(msms + "\n[contact.msms]\nlocal_tolerence = 1e-10\n",
+                     "contact.msms.local_tolerence", "did you mean 'local_tolerance'?");
+  expect_scene_error(msms + "\n[contact.msms]\nlocal_max_iterations = 2.5\n",
+                     "contact.msms.local_max_iterations", "expected an integer");
+  expect_scene_error(msms + "\n[contact.msms]\nlocal_max_iterations = 0\n",
+                     "contact.msms.local_max_iterations", "found 0");
+  expect_scene_error(msms + "\n[contact.msms]\npenalty = -3\n", "contact.msms.penalty",
+                     "expected a number > 0");
+  expect_scene_error(msms + "\n[contact.mortar]\npenalty = 3\n", "contact.mortar",
+                     "unknown key 'mortar'");
+  // Its own penalty replaces the [contact] one.
+  EXPECT_NO_THROW(parse_scene(
+      kBase + "\n[contact]\nformulation = \"msms\"\n\n[contact.msms]\npenalty = 1e9\n", "ok.toml"));
+  // A table of a formulation that is not selected is checked too, without a penalty.
+  expect_scene_error(kBase + "\n[contact]\n\n[contact.msms]\nlocal_tolerance = -1\n",
+                     "contact.msms.local_tolerance", "expected a number in");
   EXPECT_NO_THROW(parse_scene(kBase + "\n[contact]\nformulation = \"none\"\n", "ok.toml"));
 }
 

@@ -6,14 +6,18 @@
 // (Debian's python3-jsonschema).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "benchmarks/harness/process.hpp"
 #include "benchmarks/harness/run_scene.hpp"
 #include "benchmarks/harness/scene.hpp"
+#include "formulations/registry.hpp"
 #include "tests/test_support.hpp"
 
 namespace bc {
@@ -99,6 +103,27 @@ TEST(SchemaTest, SummariesOfRealRunsSatisfyTheSummarySchema) {
     summaries.push_back(options.output_dir / "summary.json");
   }
   EXPECT_EQ(validate(kSchemas / "summary.schema.json", summaries), 0);
+}
+
+// The schema's [contact] part follows the registry: every accepted formulation name,
+// and for each formulation a sub-table with exactly its setting keys.
+TEST(SchemaTest, TheSceneSchemaContactTablesMatchTheRegistry) {
+  const nlohmann::json schema = nlohmann::json::parse(read_text(kSchemas / "scene.schema.json"));
+  const nlohmann::json& contact = schema["properties"]["contact"]["properties"];
+  std::vector<std::string> names = contact["formulation"]["enum"];
+  std::vector<std::string> accepted = accepted_formulation_names();
+  std::sort(names.begin(), names.end());
+  std::sort(accepted.begin(), accepted.end());
+  EXPECT_EQ(names, accepted);
+  for (const FormulationEntry& entry : formulation_registry()) {
+    ASSERT_TRUE(contact.contains(entry.name)) << "no [contact." << entry.name << "] in the schema";
+    std::vector<std::string> keys;
+    for (const auto& [key, value] : contact[entry.name]["properties"].items()) keys.push_back(key);
+    std::vector<std::string> expected(entry.setting_keys.begin(), entry.setting_keys.end());
+    std::sort(keys.begin(), keys.end());
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(keys, expected) << "[contact." << entry.name << "]";
+  }
 }
 
 TEST(SchemaTest, TheSummarySchemaRejectsAMissingProvenance) {

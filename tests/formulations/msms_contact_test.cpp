@@ -21,6 +21,7 @@
 #include "benchmarks/harness/scene.hpp"
 #include "formulations/contact_factory.hpp"
 #include "formulations/element_pair_contact.hpp"
+#include "formulations/registry.hpp"
 
 #include "tests/test_support.hpp"
 
@@ -500,13 +501,17 @@ class CountingContact final : public ElementPairContact {
   std::vector<double> seen;  // previous count per evaluation, −1 for a new pair
   bool fail = false;
 
+  SettingsUsed settings_used() const override { return {}; }
+
  protected:
   void evaluate_pair(const Model&, const ModelState&, const CandidatePair&,
-                     const PairHistory* previous, bool, PairEvaluation& out) override {
-    seen.push_back(previous != nullptr ? previous->coordinates[0] : -1.0);
-    if (previous != nullptr) out.history = *previous;
-    out.history.coordinates[0] += 1.0;
-    out.history.has_coordinates = true;
+                     const std::vector<ContactPointHistory>& previous, bool,
+                     PairEvaluation& out) override {
+    seen.push_back(!previous.empty() ? previous.front().values[0] : -1.0);
+    out.histories.assign(1, previous.empty() ? ContactPointHistory{} : previous.front());
+    out.histories.front().values[0] += 1.0;
+    out.histories.front().valid = true;
+    out.count_local_problem(LocalStatus::converged, 0);
     out.failed = fail;
   }
 };
