@@ -78,6 +78,11 @@ function(beamcontact_library target output_name)
     $<INSTALL_INTERFACE:${BEAMCONTACT_INSTALL_INCLUDEDIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:beamcontact_flags>)
+  if(BEAMCONTACT_SANITIZE)
+    # Instrumented libraries need the sanitizer runtime in whatever links them.
+    string(REPLACE ";" "," sanitizers "${BEAMCONTACT_SANITIZE}")
+    target_link_options(${target} INTERFACE -fsanitize=${sanitizers})
+  endif()
 endfunction()
 
 file(GLOB BEAMS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/beams/*.cpp)
