@@ -20,13 +20,15 @@
 //      ∂²W/∂z² = B_zᵀ C B_z + (geometric terms) by the shape-function weights.
 #include "beams/beam_element.hpp"
 
+#include "beams/shape_functions.hpp"
+
 #include <cmath>
 
 namespace bc {
 
 namespace {
 
-/// Values N_i and parent derivatives dN_i/dξ at ξ, element node order.
+/// Values N_i and parent derivatives dN_i/dξ at ξ, element node order ((2.3)).
 template <int NumNodes>
 struct ShapeFunctions {
   std::array<double, NumNodes> value{};
@@ -35,16 +37,8 @@ struct ShapeFunctions {
 
 template <int NumNodes>
 ShapeFunctions<NumNodes> shape_functions(double xi) {
-  static_assert(NumNodes == 2 || NumNodes == 3, "beam elements have 2 or 3 nodes");
-  ShapeFunctions<NumNodes> shape;
-  if constexpr (NumNodes == 2) {
-    shape.value = {0.5 * (1.0 - xi), 0.5 * (1.0 + xi)};
-    shape.parent_derivative = {-0.5, 0.5};
-  } else {
-    shape.value = {0.5 * xi * (xi - 1.0), 0.5 * xi * (xi + 1.0), 1.0 - xi * xi};
-    shape.parent_derivative = {xi - 0.5, xi + 0.5, -2.0 * xi};
-  }
-  return shape;
+  const LagrangeShape<NumNodes> lagrange = lagrange_shape<NumNodes>(xi);
+  return ShapeFunctions<NumNodes>{lagrange.value, lagrange.derivative};
 }
 
 /// Gauss points of the reduced rule: 1 point (linear) or 2 points (quadratic).

@@ -3,6 +3,7 @@
 #include "formulations/msms/msms_local_problem.hpp"
 
 #include "formulations/msms/msms_local_problem_internal.hpp"
+#include "formulations/search/centerline.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -455,8 +456,6 @@ double support_angle(const SuperellipseSection& section, double dx, double dy) {
   return wrap_angle(std::atan2(y, x));
 }
 
-double clamp_unit(double v) { return std::clamp(v, -1.0, 1.0); }
-
 }  // namespace
 
 Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b) {
@@ -464,32 +463,12 @@ Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSu
   const Vec3 half_a = 0.5 * (a.position[1] - a.position[0]);
   const Vec3 mid_b = 0.5 * (b.position[0] + b.position[1]);
   const Vec3 half_b = 0.5 * (b.position[1] - b.position[0]);
-  // Minimize |w0 + s h_A − t h_B|² over s, t ∈ [−1, 1].
-  const Vec3 w0 = mid_a - mid_b;
   const double aa = half_a.squaredNorm();
-  const double ab = half_a.dot(half_b);
   const double bb = half_b.squaredNorm();
-  const double da = half_a.dot(w0);
-  const double db = half_b.dot(w0);
-  const double denominator = aa * bb - ab * ab;
-  double s = 0.0;
-  double t = 0.0;
-  if (denominator > 1e-12 * aa * bb) {
-    s = clamp_unit((ab * db - bb * da) / denominator);
-    t = (ab * s + db) / bb;
-    if (t < -1.0 || t > 1.0) {
-      t = clamp_unit(t);
-      s = clamp_unit((ab * t - da) / aa);
-    }
-  } else {
-    // Parallel chords: middle of the overlap of B's projection onto A.
-    const double s1 = (-da - ab) / aa;
-    const double s2 = (-da + ab) / aa;
-    const double lo = std::max(-1.0, std::min(s1, s2));
-    const double hi = std::min(1.0, std::max(s1, s2));
-    s = lo <= hi ? 0.5 * (lo + hi) : (std::max(s1, s2) < -1.0 ? -1.0 : 1.0);
-    t = clamp_unit((ab * s + db) / bb);
-  }
+  const Eigen::Vector2d st =
+      chord_closest_parameters(a.position[0], a.position[1], b.position[0], b.position[1]);
+  const double s = st[0];
+  const double t = st[1];
   const Vec3 point_a = mid_a + s * half_a;
   const Vec3 point_b = mid_b + t * half_b;
   Vec3 direction = point_b - point_a;
