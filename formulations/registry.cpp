@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "formulations/msms/msms_contact.hpp"
+#include "formulations/point_to_point/ptp_contact.hpp"
 
 namespace bc {
 
@@ -11,6 +12,7 @@ const std::vector<FormulationEntry>& formulation_registry() {
   // One line per formulation; the entry itself lives in the formulation's folder.
   static const std::vector<FormulationEntry> registry{
       msms_formulation_entry(),
+      point_to_point_formulation_entry(),
   };
   return registry;
 }

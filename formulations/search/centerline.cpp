@@ -1,6 +1,8 @@
 #include "formulations/search/centerline.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 namespace bc {
 namespace {
@@ -8,6 +10,35 @@ namespace {
 double clamp_unit(double v) { return std::clamp(v, -1.0, 1.0); }
 
 }  // namespace
+
+std::string_view to_string(EquivalentRadius rule) {
+  switch (rule) {
+    case EquivalentRadius::min: return "min";
+    case EquivalentRadius::max: return "max";
+    case EquivalentRadius::area: return "area";
+  }
+  return "min";
+}
+
+double equivalent_radius(const SuperellipseSection& section, EquivalentRadius rule) {
+  switch (rule) {
+    case EquivalentRadius::min: return std::min(section.a(), section.b());
+    case EquivalentRadius::max: return std::max(section.a(), section.b());
+    case EquivalentRadius::area: {
+      // Geometric area of the superellipse (not an overridden stiffness constant):
+      // A = 4 a b Γ(1 + 1/n)² / Γ(1 + 2/n)   ((2.15)).
+      const double n = section.n();
+      const double area = 4.0 * section.a() * section.b() *
+                          std::pow(std::tgamma(1.0 + 1.0 / n), 2) / std::tgamma(1.0 + 2.0 / n);
+      return std::sqrt(area / std::numbers::pi);
+    }
+  }
+  return std::min(section.a(), section.b());
+}
+
+bool is_circular(const SuperellipseSection& section) {
+  return section.a() == section.b() && section.n() == 2.0;
+}
 
 Eigen::Vector2d chord_closest_parameters(const Vec3& a0, const Vec3& a1, const Vec3& b0,
                                          const Vec3& b1) {

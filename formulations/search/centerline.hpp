@@ -7,11 +7,15 @@
 #pragma once
 
 #include <array>
+#include <string_view>
+#include <type_traits>
 
 #include <Eigen/Dense>
 
+#include "beams/model.hpp"
 #include "beams/rotation.hpp"
 #include "beams/shape_functions.hpp"
+#include "beams/superellipse_section.hpp"
 
 namespace bc {
 
@@ -48,6 +52,29 @@ struct Centerline {
     return x;
   }
 };
+
+/// Calls f(std::integral_constant<int, NA>, std::integral_constant<int, NB>) with the node
+/// counts of two element types, so a kernel templated on them runs with fixed sizes.
+template <class F>
+decltype(auto) with_node_counts(ElementType a, ElementType b, F&& f) {
+  using Two = std::integral_constant<int, 2>;
+  using Three = std::integral_constant<int, 3>;
+  if (a == ElementType::linear) {
+    return b == ElementType::linear ? f(Two{}, Two{}) : f(Two{}, Three{});
+  }
+  return b == ElementType::linear ? f(Three{}, Two{}) : f(Three{}, Three{});
+}
+
+/// How a circular-section formulation sees a superelliptical section (docs/formulation.md
+/// (9.11)): the smaller or larger semi-axis, or the radius of the circle of equal area.
+enum class EquivalentRadius { min, max, area };
+
+/// "min", "max", "area".
+std::string_view to_string(EquivalentRadius rule);
+/// The radius [m] of `section` under `rule` (the radius itself for a circle).
+double equivalent_radius(const SuperellipseSection& section, EquivalentRadius rule);
+/// A circle: a = b and n = 2.
+bool is_circular(const SuperellipseSection& section);
 
 /// Closest points of the chords a0 → a1 and b0 → b1, as parameters s, t ∈ [−1, 1]
 /// (−1 at the first point, +1 at the second). Parallel chords: the middle of the
