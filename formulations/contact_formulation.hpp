@@ -1,11 +1,11 @@
 // The one interface through which every beam-to-beam contact formulation
 // (msms, point_to_point, line_to_line, node_to_surface) enters the solver, and
 // the per-contact report each of them produces (docs/architecture.md "The contact
-// interface today").
+// layer").
 //
 // A formulation receives candidate element pairs from the broad phase, owns the
-// per-pair history (last converged convective coordinates, active flag), and
-// adds residual and tangent blocks of its active pairs. History is committed
+// per-point histories (last local solution, active flag), and adds residual and
+// tangent blocks of its active contact points. History is committed
 // with a converged sub-step and rolled back on bisection (contact management:
 // docs/formulation.md §6). The local statuses are those of docs/formulation.md §4
 // ("Classification"); a pair acts by (4.18).
