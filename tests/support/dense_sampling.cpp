@@ -22,8 +22,6 @@ void check_prism(const PrismGeometry& prism, const char* which) {
 // ---- dense sampling -------------------------------------------------------
 
 enum class PatchKind { lateral, start_cap, end_cap };
-constexpr std::array<PatchKind, 3> kPatchKinds{PatchKind::lateral, PatchKind::start_cap,
-                                               PatchKind::end_cap};
 
 // Surface point of a patch: u ∈ [0, 1] is the axial parameter t (lateral) or the
 // radial scale s (caps), v = θ.
