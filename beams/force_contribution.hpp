@@ -3,6 +3,8 @@
 // of a sub-step and assembles what they add.
 #pragma once
 
+#include <string>
+
 #include "beams/model.hpp"
 #include "beams/model_state.hpp"
 #include "beams/system_assembly.hpp"
@@ -22,6 +24,8 @@ class ForceContribution {
   virtual void commit(const Model& model, const ModelState& state) = 0;
   /// The sub-step attempt is abandoned; return to the last committed history.
   virtual void rollback() = 0;
+  /// Why the last assemble() returned false (empty if it did not, or no reason is known).
+  virtual std::string failure_reason() const { return {}; }
 };
 
 }  // namespace bc

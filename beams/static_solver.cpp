@@ -304,6 +304,9 @@ class Solver {
       assemble(loads, contact_ok);
       if (!contact_ok) {
         outcome.failure = "a contact evaluation failed";
+        if (const std::string reason = contact_->failure_reason(); !reason.empty()) {
+          outcome.failure += ": " + reason;
+        }
         return outcome;
       }
       const Eigen::VectorXd& residual = assembly_.residual();

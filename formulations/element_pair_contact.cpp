@@ -28,6 +28,11 @@ ContactPointContribution& PairEvaluation::add_contribution(int point) {
   return contribution;
 }
 
+void PairEvaluation::fail(std::string reason) {
+  if (!failed) failure_ = std::move(reason);
+  failed = true;
+}
+
 void PairEvaluation::count_local_problem(LocalStatus status, int iterations) {
   ++status_counts_[static_cast<int>(status)];
   local_iterations_max_ = std::max(local_iterations_max_, iterations);
@@ -38,6 +43,7 @@ void PairEvaluation::reset(std::vector<ContactPointContribution>* sink, bool wit
   histories.clear();
   hand_overs.clear();
   failed = false;
+  failure_.clear();
   sink_ = sink;
   with_tangent_ = with_tangent;
   status_counts_.fill(0);
@@ -175,7 +181,15 @@ void ElementPairContact::evaluate(const Model& model, const ModelState& state,
   }
   trial_local_iterations_max_ =
       std::max(trial_local_iterations_max_, evaluation_.local_iterations_max());
-  if (evaluation_.failed) evaluation_failed_ = true;
+  if (evaluation_.failed && !evaluation_failed_) {
+    evaluation_failed_ = true;
+    const Element& a = model.elements[pair.element_a];
+    const Element& b = model.elements[pair.element_b];
+    failure_reason_ = std::string(name()) + ", pair " + model.beams[a.beam].name + "[" +
+                      std::to_string(a.index_in_beam) + "] / " + model.beams[b.beam].name + "[" +
+                      std::to_string(b.index_in_beam) + "]" +
+                      (evaluation_.failure().empty() ? "" : ": " + evaluation_.failure());
+  }
   trial_history_[pair_key] = evaluation_.histories;
 
   PairRecord record;
@@ -209,6 +223,7 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
   trial_local_iterations_max_ = 0;
   trial_penetration_max_ = 0.0;
   evaluation_failed_ = false;
+  failure_reason_.clear();
   contributions_.clear();
   records_.clear();
   carried_before_.clear();
@@ -262,13 +277,13 @@ void ElementPairContact::keep_one_per_contact(const Model& model, std::vector<ch
   // neighbours, so they are looked up by element instead of comparing all pairs.
   std::unordered_map<int, std::vector<std::size_t>> by_element;
   for (std::size_t i = 0; i < contributions_.size(); ++i) {
-    if (!kept[i]) continue;
+    if (!kept[i] || !contributions_[i].may_duplicate) continue;
     by_element[owner[i]->pair.element_a].push_back(i);
     by_element[owner[i]->pair.element_b].push_back(i);
   }
   std::vector<std::size_t> nearby;
   for (std::size_t i = 0; i < contributions_.size(); ++i) {
-    if (!kept[i]) continue;
+    if (!kept[i] || !contributions_[i].may_duplicate) continue;
     nearby.clear();
     const int element = owner[i]->pair.element_a;
     for (const int side : {0, -1, 1}) {
@@ -286,7 +301,10 @@ void ElementPairContact::keep_one_per_contact(const Model& model, std::vector<ch
       const ContactPointContribution& p = contributions_[i];
       const ContactPointContribution& q = contributions_[j];
       const CandidatePair& pair_p = owner[i]->pair;
-      if (p.identity != q.identity || !neighbouring_pairs(model, pair_p, owner[j]->pair)) continue;
+      if (!p.may_duplicate || !q.may_duplicate || p.identity != q.identity ||
+          !neighbouring_pairs(model, pair_p, owner[j]->pair)) {
+        continue;
+      }
       const double size =
           std::max(model.section_of(model.elements[pair_p.element_a]).bounding_radius(),
                    model.section_of(model.elements[pair_p.element_b]).bounding_radius());

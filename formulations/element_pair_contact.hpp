@@ -31,6 +31,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -66,6 +67,9 @@ struct ContactPointContribution {
   /// Points of neighbouring pairs with the same identity whose positions coincide are
   /// one physical contact (MS-MS: 0 for its single point).
   std::uint64_t identity = 0;
+  /// False for points that cannot be another pair's contact (line-to-line Gauss points
+  /// belong to one master element by the segmentation): never deduplicated.
+  bool may_duplicate = true;
   double overshoot = 0.0;    ///< how far its coordinates lie beyond its elements' ends (≥ 0)
   double penetration = 0.0;  ///< ≥ 0 [m]
   ContactReport report;      ///< beam and element fields are filled by the manager
@@ -90,6 +94,9 @@ class PairEvaluation {
   std::vector<ContactPointHistory> histories;
   std::vector<HandOver> hand_overs;
   bool failed = false;  ///< a local problem that must converge did not: bisect
+  /// Mark the evaluation failed with the reason (the first one of a pass is reported).
+  void fail(std::string reason);
+  const std::string& failure() const { return failure_; }
 
   /// A new contribution (residual and tangent sized to dof_count, zeroed).
   ContactPointContribution& add_contribution(int point);
@@ -103,6 +110,7 @@ class PairEvaluation {
 
  private:
   std::vector<ContactPointContribution>* sink_ = nullptr;
+  std::string failure_;
   bool with_tangent_ = true;
   std::array<long, kLocalStatusCount> status_counts_{};
   int local_iterations_max_ = 0;
@@ -118,6 +126,7 @@ class ElementPairContact : public ContactFormulation {
   void commit(const Model& model, const ModelState& state) override;
   void rollback() override;
   std::vector<ContactReport> reports() const override { return committed_reports_; }
+  std::string failure_reason() const override { return failure_reason_; }
   ContactStatistics statistics() const override { return statistics_; }
 
   const BroadPhase& broad_phase() const { return *broad_phase_; }
@@ -174,6 +183,7 @@ class ElementPairContact : public ContactFormulation {
   std::vector<PairRecord> records_;
   std::vector<char> carried_before_;  ///< per contribution
   bool evaluation_failed_ = false;
+  std::string failure_reason_;
 
   ContactSettings settings_;
   std::unique_ptr<BroadPhase> broad_phase_;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "formulations/all_angle/all_angle_contact.hpp"
+#include "formulations/line_to_line/ltl_contact.hpp"
 #include "formulations/msms/msms_contact.hpp"
 #include "formulations/point_to_point/ptp_contact.hpp"
 
@@ -13,6 +15,8 @@ const std::vector<FormulationEntry>& formulation_registry() {
   static const std::vector<FormulationEntry> registry{
       msms_formulation_entry(),
       point_to_point_formulation_entry(),
+      line_to_line_formulation_entry(),
+      all_angle_formulation_entry(),
   };
   return registry;
 }

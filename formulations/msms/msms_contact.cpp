@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 
 namespace bc {
@@ -88,7 +89,9 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
       local.status == LocalStatus::intersection_root) {
     // Keep the old start; a pair that was in contact must be resolved.
     if (!previous.empty()) history = previous.front();
-    out.failed = was_penetrating;
+    if (was_penetrating) {
+      out.fail("local problem " + std::string(to_string(local.status)) + " for a pair in contact");
+    }
     return;
   }
   store_coordinates(local.c, history);

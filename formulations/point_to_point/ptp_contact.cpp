@@ -56,38 +56,37 @@ PointToPointContact::PointToPointContact(const Model& model, const ContactSettin
 }
 
 template <int NA, int NB>
-void PointToPointContact::evaluate_pair_of(const Model& model, const ModelState& state,
-                                           const CandidatePair& pair,
-                                           const std::vector<ContactPointHistory>& previous,
-                                           bool with_tangent, PairEvaluation& out) {
+void add_point_to_point_point(const Model& model, const ModelState& state,
+                              const CandidatePair& pair, const ContactPointHistory* previous,
+                              double radius_a, double radius_b, double penalty,
+                              const PtpLocalOptions& options, bool with_tangent, double scale,
+                              int point, PairEvaluation& out) {
   const Centerline<NA> a = element_centerline<NA>(model, state, pair.element_a);
   const Centerline<NB> b = element_centerline<NB>(model, state, pair.element_b);
-  const bool has_history = !previous.empty() && previous.front().valid;
-  const bool was_active = has_history && previous.front().active;
+  const bool has_history = previous != nullptr && previous->valid;
+  const bool was_active = has_history && previous->active;
   const Eigen::Vector2d start =
-      has_history ? Eigen::Vector2d(previous.front().values[0], previous.front().values[1])
+      has_history ? Eigen::Vector2d(previous->values[0], previous->values[1])
                   : chord_closest_parameters(a.nodes[0], a.nodes[1], b.nodes[0], b.nodes[1]);
-  const double radius_a =
-      radius_of_section_[model.beams[model.elements[pair.element_a].beam].section];
-  const double radius_b =
-      radius_of_section_[model.beams[model.elements[pair.element_b].beam].section];
-
   PtpPairResult<NA, NB> result;
-  ptp_pair_kernel(a, b, radius_a, radius_b, settings_.penalty.value, start, settings_.local,
-                  with_tangent, result);
+  ptp_pair_kernel(a, b, radius_a, radius_b, penalty, start, options, with_tangent, result);
   const PtpLocalSolution<NA, NB>& local = result.local;
   out.count_local_problem(local.status, local.iterations);
-  out.dof_count = displacement_dofs(model, pair.element_a, out.dofs, 0);
-  out.dof_count += displacement_dofs(model, pair.element_b, out.dofs, out.dof_count);
-  out.histories.assign(1, ContactPointHistory{});
-  ContactPointHistory& history = out.histories.front();
-
+  ContactPointHistory& history = out.histories[point];
+  history = ContactPointHistory{};
   if (local.status == LocalStatus::not_converged ||
       local.status == LocalStatus::intersection_root ||
       local.status == LocalStatus::near_parallel) {
     // No trustworthy point: keep the old start; a pair in contact must be resolved.
-    if (!previous.empty()) history = previous.front();
-    out.failed = was_active;
+    if (previous != nullptr) history = *previous;
+    if (was_active) {
+      out.fail("closest points " + std::string(to_string(local.status)) +
+               (local.status == LocalStatus::near_parallel
+                    ? " (tangents within " +
+                          format_setting(options.parallel_angle * 180.0 / std::numbers::pi) + "°)"
+                    : std::string()) +
+               " for a pair in contact");
+    }
     return;
   }
   history.values[0] = local.c[0];
@@ -95,22 +94,22 @@ void PointToPointContact::evaluate_pair_of(const Model& model, const ModelState&
   history.valid = true;
   history.active = result.active;
   if (local.status == LocalStatus::outside_element || (result.active && overshoot(local.c) > 0.0)) {
-    out.hand_overs.push_back(HandOver{0, side_of(local.c[0]), side_of(local.c[1]), history});
+    out.hand_overs.push_back(HandOver{point, side_of(local.c[0]), side_of(local.c[1]), history});
   }
   if (!result.active) return;
 
-  ContactPointContribution& contribution = out.add_contribution(0);
+  ContactPointContribution& contribution = out.add_contribution(point);
   contribution.overshoot = overshoot(local.c);
   contribution.penetration = -result.gap;
-  contribution.residual = result.residual;
-  if (with_tangent) contribution.tangent = result.tangent;
+  contribution.residual = scale * result.residual;
+  if (with_tangent) contribution.tangent = scale * result.tangent;
   ContactReport& report = contribution.report;
   report.zeta_a = local.c[0];
   report.zeta_b = local.c[1];
   report.gap = result.gap;
   report.point_a = local.a.position - radius_a * result.normal;
   report.point_b = local.b.position + radius_b * result.normal;
-  report.force_on_a = result.force_on_a;
+  report.force_on_a = scale * result.force_on_a;
   report.status = local.status;
   report.local_iterations = local.iterations;
 }
@@ -119,10 +118,19 @@ void PointToPointContact::evaluate_pair(const Model& model, const ModelState& st
                                         const CandidatePair& pair,
                                         const std::vector<ContactPointHistory>& previous,
                                         bool with_tangent, PairEvaluation& out) {
+  out.dof_count = displacement_dofs(model, pair.element_a, out.dofs, 0);
+  out.dof_count += displacement_dofs(model, pair.element_b, out.dofs, out.dof_count);
+  out.histories.assign(1, ContactPointHistory{});
+  const double radius_a =
+      radius_of_section_[model.beams[model.elements[pair.element_a].beam].section];
+  const double radius_b =
+      radius_of_section_[model.beams[model.elements[pair.element_b].beam].section];
+  const ContactPointHistory* before = previous.empty() ? nullptr : &previous.front();
   with_node_counts(model.elements[pair.element_a].type, model.elements[pair.element_b].type,
                    [&](auto na, auto nb) {
-                     evaluate_pair_of<decltype(na)::value, decltype(nb)::value>(
-                         model, state, pair, previous, with_tangent, out);
+                     add_point_to_point_point<decltype(na)::value, decltype(nb)::value>(
+                         model, state, pair, before, radius_a, radius_b, settings_.penalty.value,
+                         settings_.local, with_tangent, 1.0, 0, out);
                    });
 }
 
@@ -134,6 +142,24 @@ std::optional<ContactPointHistory> PointToPointContact::transfer_history(
   if (swapped) std::swap(moved.values[0], moved.values[1]);
   return moved;
 }
+
+// The element pairs that occur: linear and quadratic elements on either side.
+template void add_point_to_point_point<2, 2>(const Model&, const ModelState&, const CandidatePair&,
+                                             const ContactPointHistory*, double, double, double,
+                                             const PtpLocalOptions&, bool, double, int,
+                                             PairEvaluation&);
+template void add_point_to_point_point<2, 3>(const Model&, const ModelState&, const CandidatePair&,
+                                             const ContactPointHistory*, double, double, double,
+                                             const PtpLocalOptions&, bool, double, int,
+                                             PairEvaluation&);
+template void add_point_to_point_point<3, 2>(const Model&, const ModelState&, const CandidatePair&,
+                                             const ContactPointHistory*, double, double, double,
+                                             const PtpLocalOptions&, bool, double, int,
+                                             PairEvaluation&);
+template void add_point_to_point_point<3, 3>(const Model&, const ModelState&, const CandidatePair&,
+                                             const ContactPointHistory*, double, double, double,
+                                             const PtpLocalOptions&, bool, double, int,
+                                             PairEvaluation&);
 
 FormulationEntry point_to_point_formulation_entry() {
   FormulationEntry entry;

@@ -35,13 +35,17 @@ struct PtpSettings {
 PtpSettings read_ptp_settings(const Model& model, const ContactSettings& settings,
                               const SettingsReader& reader);
 
-/// Current node positions of an element's centerline.
-template <int N>
-Centerline<N> element_centerline(const Model& model, const ModelState& state, int element) {
-  Centerline<N> curve;
-  for (int i = 0; i < N; ++i) curve.nodes[i] = state.position(model.elements[element].nodes[i]);
-  return curve;
-}
+/// The point-to-point contact point of one pair into `out` at point slot `point`
+/// (out.histories sized by the caller, DOFs set): the closest-point solve from
+/// `previous` (or the chords), the history, a hand-over when it leaves across an end,
+/// and, when it acts, one contribution scaled by `scale` (1, or the all-angle weight).
+/// NA, NB: node counts of the two elements.
+template <int NA, int NB>
+void add_point_to_point_point(const Model& model, const ModelState& state,
+                              const CandidatePair& pair, const ContactPointHistory* previous,
+                              double radius_a, double radius_b, double penalty,
+                              const PtpLocalOptions& options, bool with_tangent, double scale,
+                              int point, PairEvaluation& out);
 
 class PointToPointContact final : public ElementPairContact {
  public:
@@ -58,11 +62,6 @@ class PointToPointContact final : public ElementPairContact {
                                                       int side_b, bool swapped) const override;
 
  private:
-  template <int NA, int NB>
-  void evaluate_pair_of(const Model& model, const ModelState& state, const CandidatePair& pair,
-                        const std::vector<ContactPointHistory>& previous, bool with_tangent,
-                        PairEvaluation& out);
-
   PtpSettings settings_;
   SettingsUsed used_;
   std::vector<double> radius_of_section_;  ///< equivalent radius per model section [m]

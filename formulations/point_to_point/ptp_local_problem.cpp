@@ -96,13 +96,17 @@ PtpLocalSolution<NA, NB> solve_ptp_local_problem(const Centerline<NA>& a, const 
     const Eigen::Vector2d step_scaled =
         -eig.eigenvectors() * (projected.array() / (lambda.array() + shift)).matrix();
     const Eigen::Vector2d step = bounded(ev.scaling.cwiseProduct(step_scaled));
+    // Round-off of f = ½|r|² from coordinates of size |x|: about |r| ε |x|.
     const double f0 = 0.5 * ev.r.squaredNorm();
+    const double f_noise =
+        8.0 * kEps * (ev.r.norm() * (ev.a.position.norm() + ev.b.position.norm()) + f0);
     const double slope = ev.gradient.dot(step);
     double t = 1.0;
-    bool accepted = false;
-    for (int k = 0; k < kMaxBacktracks; ++k, t *= 0.5) {
-      if (objective(a, b, Eigen::Vector2d(c + t * step)) <=
-          f0 + kArmijo * t * slope + 8.0 * kEps * f0) {
+    // Near the minimum the predicted decrease is below the round-off of f and a line
+    // search would only follow noise: take the Newton step.
+    bool accepted = shift == 0.0 && -slope <= f_noise;
+    for (int k = 0; !accepted && k < kMaxBacktracks; ++k, t *= 0.5) {
+      if (objective(a, b, Eigen::Vector2d(c + t * step)) <= f0 + kArmijo * t * slope + f_noise) {
         accepted = true;
         break;
       }

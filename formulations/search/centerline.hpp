@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 
 #include "beams/model.hpp"
+#include "beams/model_state.hpp"
 #include "beams/rotation.hpp"
 #include "beams/shape_functions.hpp"
 #include "beams/superellipse_section.hpp"
@@ -52,6 +53,26 @@ struct Centerline {
     return x;
   }
 };
+
+/// Which configuration of an element's nodes a centerline is built from.
+enum class Configuration { current, converged, reference };
+
+/// The centerline of a model element through all its nodes, in the current
+/// configuration (x⁰ + u), the converged one of the sub-step (x⁰) or the reference (X).
+template <int N>
+Centerline<N> element_centerline(const Model& model, const ModelState& state, int element,
+                                 Configuration configuration = Configuration::current) {
+  Centerline<N> curve;
+  for (int i = 0; i < N; ++i) {
+    const int node = model.elements[element].nodes[i];
+    switch (configuration) {
+      case Configuration::current: curve.nodes[i] = state.position(node); break;
+      case Configuration::converged: curve.nodes[i] = state.position_converged[node]; break;
+      case Configuration::reference: curve.nodes[i] = model.nodes[node].reference_position; break;
+    }
+  }
+  return curve;
+}
 
 /// Calls f(std::integral_constant<int, NA>, std::integral_constant<int, NB>) with the node
 /// counts of two element types, so a kernel templated on them runs with fixed sizes.
