@@ -37,6 +37,9 @@ enum class LocalStatus {
   normals_not_opposed,  ///< n_A · n_B ≥ 0 at the solution: not a contact configuration
 };
 inline constexpr int kLocalStatusCount = 6;
+inline constexpr std::array<LocalStatus, kLocalStatusCount> kAllLocalStatuses{
+    LocalStatus::converged,     LocalStatus::outside_element, LocalStatus::intersection_root,
+    LocalStatus::near_parallel, LocalStatus::not_converged,   LocalStatus::normals_not_opposed};
 std::string_view to_string(LocalStatus status);
 
 /// One active contact point at a converged sub-step (force on beam A, global).
@@ -58,9 +61,12 @@ struct ContactReport {
 /// Counters of a formulation over a run (committed sub-steps only).
 struct ContactStatistics {
   std::array<long, kLocalStatusCount> status_counts{};  ///< one per local problem solved
-  int active_contacts_max = 0;                          ///< most contact points of one sub-step
-  int local_iterations_max = 0;                         ///< most iterations of one local problem
-  double max_penetration = 0.0;                         ///< ≥ 0 [m]
+  /// The same counts over every iteration of every rejected (bisected or failed)
+  /// attempt: why a run that could not converge did not.
+  std::array<long, kLocalStatusCount> rejected_status_counts{};
+  int active_contacts_max = 0;   ///< most contact points of one sub-step
+  int local_iterations_max = 0;  ///< most iterations of one local problem
+  double max_penetration = 0.0;  ///< ≥ 0 [m]
   double broad_phase_time_s = 0.0;
   double contact_time_s = 0.0;
 };

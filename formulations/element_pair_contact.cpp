@@ -142,6 +142,7 @@ void ElementPairContact::update_broad_phase(const Model& model, const ModelState
 
 void ElementPairContact::begin_substep(const Model& model, const ModelState& state) {
   trial_history_ = committed_history_;
+  attempt_status_counts_.fill(0);
   update_broad_phase(model, state);
 }
 
@@ -263,6 +264,7 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
 
   // 3. Assemble what is kept, one block per pair.
   assemble_kept(model, kept, assembly);
+  for (int s = 0; s < kLocalStatusCount; ++s) attempt_status_counts_[s] += trial_status_counts_[s];
   statistics_.contact_time_s += seconds_since(start);
   return !evaluation_failed_;
 }
@@ -376,6 +378,12 @@ void ElementPairContact::commit(const Model&, const ModelState&) {
   statistics_.max_penetration = std::max(statistics_.max_penetration, trial_penetration_max_);
 }
 
-void ElementPairContact::rollback() { trial_history_ = committed_history_; }
+void ElementPairContact::rollback() {
+  trial_history_ = committed_history_;
+  for (int s = 0; s < kLocalStatusCount; ++s) {
+    statistics_.rejected_status_counts[s] += attempt_status_counts_[s];
+  }
+  attempt_status_counts_.fill(0);
+}
 
 }  // namespace bc

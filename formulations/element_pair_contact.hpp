@@ -191,6 +191,7 @@ class ElementPairContact : public ContactFormulation {
   std::unordered_map<std::uint64_t, PairHistories> committed_history_, trial_history_;
   std::vector<ContactReport> committed_reports_, trial_reports_;
   std::array<long, kLocalStatusCount> trial_status_counts_{};
+  std::array<long, kLocalStatusCount> attempt_status_counts_{};  ///< all iterations of the attempt
   int trial_local_iterations_max_ = 0;
   double trial_penetration_max_ = 0.0;
   ContactStatistics statistics_;

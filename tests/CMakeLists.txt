@@ -9,7 +9,8 @@ find_package(GTest REQUIRED CONFIG)
 include(GoogleTest)
 
 # Test files that run the built programs or whole scenes.
-set(BEAMCONTACT_INTEGRATION_TESTS cli_test validation_test schema_test paper_regression_test)
+set(BEAMCONTACT_INTEGRATION_TESTS cli_test validation_test schema_test paper_regression_test
+    characterization_test)
 
 # Oracles and helpers shared by the tests (tests/support/): not part of the program.
 file(GLOB TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/support/*.cpp)
@@ -21,7 +22,7 @@ foreach(test_source IN LISTS TEST_SOURCES)
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
   target_link_libraries(${test_name} PRIVATE beamcontact_test_support harness GTest::gtest_main GTest::gmock
-                        nlohmann_json::nlohmann_json beamcontact_flags)
+                        nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus beamcontact_flags)
   target_compile_definitions(${test_name} PRIVATE
     BEAMCONTACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BEAMCONTACT_BINARY_DIR="${PROJECT_BINARY_DIR}"
