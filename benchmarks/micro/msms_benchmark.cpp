@@ -1,39 +1,16 @@
 // Micro-benchmarks of the MS-MS per-pair kernel (formulations/msms/msms_pair_kernel.hpp):
-// one penetrating pair of deformed elliptic / superelliptic elements, local solve +
-// residual + tangent, warm start (start = converged c*, as in a Newton iteration of
+// one penetrating pair of deformed elliptic / superelliptic elements (benchmark_pair.hpp),
+// local solve + residual + tangent, warm start (start = converged c*, as in a Newton iteration of
 // a continuing contact) and cold start (msms_initial_guess, a new pair).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
+#include "benchmarks/micro/benchmark_pair.hpp"
 #include "formulations/msms/msms_pair_kernel.hpp"
 
 namespace bc {
 namespace {
-
-struct BenchmarkPair {
-  SuperellipseSection section_a{0.2, 0.1, 2.0};
-  SuperellipseSection section_b{0.15, 0.1, 2.5};
-  ElementSurfaceNodes a, b;
-
-  BenchmarkPair() {
-    const double angle = 1.2;
-    const Vec3 tb(std::cos(angle), std::sin(angle), 0.0);
-    const Vec3 top(0.0, 0.0, 0.185);
-    Mat3 frame_a;
-    frame_a << Vec3::UnitY(), Vec3::UnitZ(), Vec3::UnitX();
-    Mat3 frame_b;
-    frame_b << Vec3::UnitZ().cross(tb), Vec3::UnitZ(), tb;
-    a.position = {Vec3(-1.1, 0.0, 0.0), Vec3(0.9, 0.0, 0.01)};
-    a.rotation_converged = {frame_a, rotation_about_axis(Vec3::UnitX(), 0.05) * frame_a};
-    a.alpha = {Vec3(0.01, -0.02, 0.015), Vec3(-0.01, 0.02, 0.0)};
-    a.section = &section_a;
-    b.position = {top - 0.8 * tb, top + 1.2 * tb};
-    b.rotation_converged = {frame_b, rotation_about_axis(tb, -0.04) * frame_b};
-    b.alpha = {Vec3(0.0, 0.01, -0.02), Vec3(0.02, 0.0, 0.01)};
-    b.section = &section_b;
-  }
-};
 
 void BM_MsmsPairKernelWarmStart(benchmark::State& state) {
   const BenchmarkPair pair;

@@ -46,10 +46,14 @@ Vec3 BeamSurface::position(double zeta, double theta) const {
 }
 
 SurfacePoint BeamSurface::evaluate(double zeta, double theta) const {
+  return evaluate(zeta, theta, nodes_.section->point(theta));
+}
+
+SurfacePoint BeamSurface::evaluate(double zeta, double theta, const SectionPoint& section) const {
   SurfacePoint p;
   p.zeta = zeta;
   p.theta = theta;
-  p.section = nodes_.section->point(theta);
+  p.section = section;
   const double n1 = shape_1(zeta);
   const double n2 = shape_2(zeta);
   const Vec3 r1c = rotation_[0] * p.section.c;

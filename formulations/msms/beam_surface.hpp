@@ -80,6 +80,9 @@ class BeamSurface {
   Vec3 position(double zeta, double theta) const;
   /// Γ, first and second convective derivatives.
   SurfacePoint evaluate(double zeta, double theta) const;
+  /// Same, with the section point c(θ) already evaluated (`section` = section().point(θ),
+  /// e.g. cached for a fixed θ as the node-to-surface slave points do).
+  SurfacePoint evaluate(double zeta, double theta, const SectionPoint& section) const;
 
   /// Outward unit normal (Γ,θ × Γ,ζ)/|Γ,θ × Γ,ζ| at an evaluated point.
   static Vec3 outward_normal(const SurfacePoint& point);
