@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "formulations/msms/msms_contact.hpp"
+#include "formulations/node_to_surface/nts_contact.hpp"
 #include "formulations/point_to_point/ptp_contact.hpp"
 
 namespace bc {
@@ -13,6 +14,7 @@ const std::vector<FormulationEntry>& formulation_registry() {
   static const std::vector<FormulationEntry> registry{
       msms_formulation_entry(),
       point_to_point_formulation_entry(),
+      node_to_surface_formulation_entry(),
   };
   return registry;
 }
