@@ -6,7 +6,8 @@
 // and tangent of the pair kernel against finite differences with the projections
 // re-solved at every perturbed state (and the tangent without the projection
 // sensitivity failing them); crossing cantilevers against the rigid limit of (7.4);
-// parallel beams pressed together; registry names, settings and their errors.
+// parallel beams pressed together; a contact sliding across element ends; registry
+// names, settings and their errors.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -713,7 +714,66 @@ TEST(NtsParallelBeamsTest, PressureResultantEqualsTheAppliedLoad) {
 }
 
 // ---------------------------------------------------------------------------
-// 5. Registry, settings and their errors.
+// 5. Sliding across element ends (benchmarks/scenes/stress/sliding_across_elements.toml,
+// B turned to 60° as in msms_contact_test.cpp): the crossing moves over A's slave points
+// and across B's element ends 2 → 3 → 4, so points are handed over to the neighbouring
+// master element and, near its ends, project validly onto two of them.
+TEST(NtsSlidingTest, ContactCrossesMasterElementEndsWithoutLossOrDuplicates) {
+  const std::string file = scene_path("stress/sliding_across_elements.toml");
+  std::string text = read_text(file);
+  text = replace_all(text, "start = [0.6, -0.25, 0.042]",
+                     "start = [0.475, -0.21650635094610965, 0.042]");
+  text = replace_all(text, "end = [0.6, 0.25, 0.042]", "end = [0.725, 0.21650635094610965, 0.042]");
+  text = replace_all(text, "displacement = [0.35, 0.0, 0.0]",
+                     "displacement = [0.2625, -0.15155444566227676, 0.0]");
+  Scene scene = parse_scene(text, file);
+  ContactSettings settings = scene.contact;
+  settings.formulation = "node_to_surface";
+  settings.tables["node_to_surface"] = nts_table(1e13, 64, 256);
+  const std::unique_ptr<ContactFormulation> contact =
+      make_contact_formulation(scene.model, settings);
+  ModelState state = initial_state(scene.model);
+  std::vector<std::vector<ContactReport>> substeps;
+  std::vector<double> times;
+  SolveObserver observer;
+  observer.on_substep = [&](const SubstepRecord& record, const ModelState&,
+                            const std::vector<NodeReaction>&) {
+    substeps.push_back(contact->reports());
+    times.push_back(record.time);
+  };
+  const SolveResult result = solve_static(scene.model, state, contact.get(), observer);
+  ASSERT_TRUE(result.converged) << result.failure;
+  std::size_t first = 0;
+  while (first < substeps.size() && substeps[first].empty()) ++first;
+  ASSERT_LT(first, substeps.size());
+  std::set<int> elements_b;
+  double largest_jump = 0.0, previous = 0.0;
+  for (std::size_t k = first; k < substeps.size(); ++k) {
+    EXPECT_FALSE(substeps[k].empty()) << "contact lost at t = " << times[k];
+    std::set<std::pair<int, int>> points;
+    for (const ContactReport& report : substeps[k]) {
+      EXPECT_TRUE(points.insert({report.element_a, report.point}).second)
+          << "slave point counted twice at t = " << times[k];
+      elements_b.insert(report.element_b);
+    }
+    const double force = total_force_on_a(substeps[k]).norm();
+    if (times[k] > 1.0 + 1e-9 && previous > 0.0) {
+      largest_jump = std::max(largest_jump, std::abs(force - previous) / previous);
+    }
+    previous = force;
+  }
+  EXPECT_EQ(elements_b, (std::set<int>{2, 3, 4}));
+  // One drag sub-step moves the crossing by 5 mm along A, about 3 slave rows (1.6 mm
+  // apart); the force follows A's compliance and the set of engaged points: measured
+  // 1.2 % per sub-step (the MS-MS test allows 2 %; a lost contact jumps by 100 %).
+  EXPECT_LT(largest_jump, 0.03);
+  char jump[32];
+  std::snprintf(jump, sizeof jump, "%.2e", largest_jump);
+  RecordProperty("largest_relative_force_jump", jump);
+}
+
+// ---------------------------------------------------------------------------
+// 6. Registry, settings and their errors.
 
 TEST(NtsRegistryTest, NameAliasCapabilityAndSettingsUsed) {
   const FormulationEntry* by_name = find_formulation("node_to_surface");
