@@ -6,6 +6,7 @@
 #include "formulations/all_angle/all_angle_contact.hpp"
 #include "formulations/line_to_line/ltl_contact.hpp"
 #include "formulations/msms/msms_contact.hpp"
+#include "formulations/node_to_surface/nts_contact.hpp"
 #include "formulations/point_to_point/ptp_contact.hpp"
 
 namespace bc {
@@ -17,6 +18,7 @@ const std::vector<FormulationEntry>& formulation_registry() {
       point_to_point_formulation_entry(),
       line_to_line_formulation_entry(),
       all_angle_formulation_entry(),
+      node_to_surface_formulation_entry(),
   };
   return registry;
 }
