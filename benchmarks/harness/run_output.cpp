@@ -336,6 +336,10 @@ void RunRecorder::record_substep(const SubstepRecord& record, const ModelState& 
     if (formulation_) contact_rows_.push_back(row.str());
   }
 
+  if (next_snapshot_ < snapshot_times_.size()) {
+    write_due_snapshots(Snapshot{record.substep, record.time, committed_state.position_converged,
+                                 committed_state.rotation_converged, finite_contacts});
+  }
   if (!scene_.output.vtk) return;
   Snapshot snapshot{record.substep, record.time, committed_state.position_converged,
                     committed_state.rotation_converged, std::move(finite_contacts)};
@@ -354,6 +358,11 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   if (pending_last_) {
     write_vtu(*pending_last_);
     pending_last_.reset();
+  }
+
+  if (!snapshot_times_.empty()) {
+    write_file_atomically(output_dir_ / "snapshots" / "index.csv",
+                          join_csv("snapshot,requested_time,substep,time,file", snapshot_rows_));
   }
 
   const Model& model = scene_.model;
@@ -428,6 +437,94 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   }
   summary["nonfinite_values_dropped"] = nonfinite_dropped_;
   write_file_atomically(output_dir_ / "summary.json", summary.dump(2) + "\n");
+}
+
+void RunRecorder::set_snapshot_times(std::vector<double> times) {
+  if (finished_) throw std::logic_error("RunRecorder::set_snapshot_times after finish");
+  if (!std::is_sorted(times.begin(), times.end())) {
+    throw std::invalid_argument("RunRecorder::set_snapshot_times: times must be ascending");
+  }
+  for (const double time : times) {
+    if (!std::isfinite(time)) {
+      throw std::invalid_argument("RunRecorder::set_snapshot_times: non-finite time");
+    }
+  }
+  snapshot_times_ = std::move(times);
+  next_snapshot_ = 0;
+  snapshot_rows_.clear();
+  if (snapshot_times_.empty()) return;
+  create_output_folder(output_dir_ / "snapshots");
+  Snapshot reference;
+  for (const Node& node : scene_.model.nodes) {
+    reference.positions.push_back(node.reference_position);
+    reference.rotations.push_back(node.reference_rotation);
+  }
+  while (next_snapshot_ < snapshot_times_.size() && snapshot_times_[next_snapshot_] <= 0.0) {
+    write_snapshot(reference, next_snapshot_++);
+  }
+}
+
+void RunRecorder::write_due_snapshots(const Snapshot& snapshot) {
+  const OutputTimer timer{output_time_s_, std::chrono::steady_clock::now()};
+  while (next_snapshot_ < snapshot_times_.size()) {
+    const double wanted = snapshot_times_[next_snapshot_];
+    if (snapshot.time < wanted - 1e-9 * std::max(1.0, std::abs(wanted))) break;
+    write_snapshot(snapshot, next_snapshot_++);
+  }
+}
+
+bool RunRecorder::write_snapshot(const Snapshot& snapshot, std::size_t index) {
+  const Model& model = scene_.model;
+  long nonfinite = 0;
+  for (const Vec3& p : snapshot.positions) nonfinite += count_nonfinite(p);
+  for (const Mat3& q : snapshot.rotations) nonfinite += count_nonfinite(q);
+  if (nonfinite > 0) {
+    nonfinite_dropped_ += nonfinite;
+    return false;
+  }
+  const std::vector<Vec3> surface =
+      surface_points(model, scene_.output, snapshot.positions, snapshot.rotations);
+  const int stations = scene_.output.surface_points_zeta + 1;
+  const int around = scene_.output.surface_points_theta;
+  std::string out = "kind,beam,element,station,around,x,y,z\n";
+  out.reserve(surface.size() * 64);
+  std::size_t point = 0;
+  std::vector<int> element_in_beam(model.beams.size(), 0);
+  for (const Element& element : model.elements) {
+    const std::string prefix =
+        "surface," + csv_text(model.beams[static_cast<std::size_t>(element.beam)].name) + "," +
+        std::to_string(element_in_beam[static_cast<std::size_t>(element.beam)]++) + ",";
+    for (int j = 0; j < stations; ++j) {
+      for (int i = 0; i < around; ++i) {
+        out += prefix + std::to_string(j) + "," + std::to_string(i);
+        for (int k = 0; k < 3; ++k) {
+          out += ',';
+          append_number(out, surface[point][k], kVtuDigits);
+        }
+        out += '\n';
+        ++point;
+      }
+    }
+  }
+  for (const ContactReport& contact : snapshot.contacts) {
+    out += "contact," + csv_text(model.beams[static_cast<std::size_t>(contact.beam_a)].name) + "," +
+           std::to_string(contact.element_a) + ",,";
+    for (int k = 0; k < 3; ++k) {
+      out += ',';
+      append_number(out, contact.point_a[k], kVtuDigits);
+    }
+    out += '\n';
+  }
+  const std::string name = "snapshot_" + std::to_string(index) + ".csv";
+  write_file_atomically(output_dir_ / "snapshots" / name, out);
+  CsvRow row;
+  row.integer(static_cast<long>(index))
+      .number(snapshot_times_[index])
+      .integer(snapshot.substep)
+      .number(snapshot.time)
+      .text(name);
+  snapshot_rows_.push_back(row.str());
+  return true;
 }
 
 bool RunRecorder::write_vtu(const Snapshot& snapshot) {

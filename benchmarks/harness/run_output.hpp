@@ -28,6 +28,12 @@
 //                  (empty for centerline formulations), force on beam A, x,y,z the contact
 //                  point on A)
 //   vtk/step_<k:05>.vtu and results.pvd (only when scene.output.vtk): see write_vtu below.
+//   snapshots/snapshot_<k>.csv, snapshots/index.csv (only with set_snapshot_times): the
+//                  beam surfaces at requested times for pictures, the points of the VTU
+//                  tessellation (same order, see write_vtu (a)) and the contact points:
+//                  kind,beam,element,station,around,x,y,z (kind "surface" with station j
+//                  and around i, or "contact": beam_a, element_a, point_a, station and
+//                  around empty); index.csv: snapshot,requested_time,substep,time,file.
 //
 // Numbers in CSV files are written with 15 significant digits, in VTU files with 10.
 //
@@ -91,6 +97,10 @@ class RunRecorder {
   void finish(const SolveResult& result, const ContactStatistics* contact_statistics,
               double wall_time_s);
 
+  /// Write surface snapshots (snapshots/) at the first converged sub-step at or after
+  /// each of `times` (ascending); a time ≤ 0 is the reference configuration, written now.
+  void set_snapshot_times(std::vector<double> times);
+
   /// The settings the contact formulation runs with, for summary.json.
   void set_contact_settings(std::vector<std::pair<std::string, std::string>> used) {
     contact_settings_ = std::move(used);
@@ -123,6 +133,9 @@ class RunRecorder {
   /// 1 centerline, 2 contact). Returns false (and counts) when the geometry is non-finite.
   bool write_vtu(const Snapshot& snapshot);
   void write_pvd() const;
+  /// snapshots/snapshot_<k>.csv for the k-th requested time; false if non-finite.
+  bool write_snapshot(const Snapshot& snapshot, std::size_t index);
+  void write_due_snapshots(const Snapshot& snapshot);
 
   Scene scene_;
   std::filesystem::path output_dir_;
@@ -142,6 +155,9 @@ class RunRecorder {
   std::vector<std::pair<std::string, std::string>> contact_settings_;
   bool finished_ = false;
   double output_time_s_ = 0.0;
+  std::vector<double> snapshot_times_;
+  std::size_t next_snapshot_ = 0;
+  std::vector<std::string> snapshot_rows_;  ///< rows of snapshots/index.csv
 };
 
 }  // namespace bc

@@ -84,6 +84,7 @@ RunOutcome run_scene(Scene scene, const RunOptions& options) {
 
   RunRecorder recorder(scene, options.output_dir, scene.contact.formulation);
   if (contact) recorder.set_contact_settings(contact->settings_used());
+  if (!options.snapshot_times.empty()) recorder.set_snapshot_times(options.snapshot_times);
   ProgressLine progress(scene.name, options.progress);
   int total_iterations = 0;
   SolveObserver observer;

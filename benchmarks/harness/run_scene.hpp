@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "beams/static_solver.hpp"
 #include "benchmarks/harness/scene.hpp"
@@ -18,6 +19,7 @@ struct RunOptions {
   std::optional<double> penalty;           ///< overrides [contact] penalty
   bool progress = true;                    ///< progress line on stderr (only if a terminal)
   std::optional<bool> vtk;                 ///< overrides [output] vtk
+  std::vector<double> snapshot_times;      ///< surface snapshots for pictures (ascending)
 };
 
 /// A reference value of the scene against the computed end state.
