@@ -12,7 +12,7 @@
 // the offending value ("beam[1].elements", "step[0].motion[2].node").
 #include "benchmarks/harness/scene.hpp"
 
-#include <toml++/toml.h>
+#include "benchmarks/harness/toml_reader_internal.hpp"
 
 #include <algorithm>
 #include <array>
@@ -26,7 +26,9 @@
 #include <set>
 #include <sstream>
 #include <string_view>
+#include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "formulations/contact_factory.hpp"
@@ -47,232 +49,16 @@ std::string compose_what(const std::string& file, const std::string& key,
 }  // namespace
 
 SceneError::SceneError(const std::string& file, const std::string& key, const std::string& message)
-    : std::runtime_error(compose_what(file, key, message)), file_(file), key_(key) {}
+    : std::runtime_error(compose_what(file, key, message)),
+      file_(file),
+      key_(key),
+      message_(message) {}
 
 namespace {
 
 constexpr std::array<std::string_view, 6> kDofNames{"ux", "uy", "uz", "rx", "ry", "rz"};
 
-std::string format_number(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
-std::string in_quotes(std::string_view text) { return "'" + std::string(text) + "'"; }
-
-template <typename Container>
-std::string join(const Container& items) {
-  std::string text;
-  for (const auto& item : items) {
-    if (!text.empty()) text += ", ";
-    text += std::string(item);
-  }
-  return text;
-}
-
-template <typename Map>
-std::vector<std::string> seen_keys(const Map& map) {
-  std::vector<std::string> keys;
-  for (const auto& entry : map) keys.push_back(entry.first);
-  return keys;
-}
-
-std::string type_name(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array:
-      return node.is_array_of_tables() ? "an array of tables" : "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a floating-point number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    case toml::node_type::none: break;
-  }
-  return "nothing";
-}
-
-std::string line_suffix(const toml::source_region& where) {
-  if (where.begin.line == 0) return "";
-  return " (line " + std::to_string(where.begin.line) + ")";
-}
-
-/// Read access to one TOML table with its path ("step[0].motion[2]") for messages.
-/// Construction rejects every key that is not in `allowed`.
-class TableReader {
- public:
-  TableReader(const std::string& file, const toml::table& table, std::string path,
-              std::initializer_list<std::string_view> allowed)
-      : TableReader(file, table, std::move(path), std::vector<std::string_view>(allowed)) {}
-
-  TableReader(const std::string& file, const toml::table& table, std::string path,
-              const std::vector<std::string_view>& allowed)
-      : file_(file), table_(table), path_(std::move(path)) {
-    for (auto&& [key, value] : table_) {
-      const std::string_view name = key.str();
-      if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
-      std::string message = "unknown key " + in_quotes(name);
-      const std::string_view closest = closest_name(name, allowed);
-      if (!closest.empty()) message += " (did you mean " + in_quotes(closest) + "?)";
-      message += "; allowed keys here: " + join(allowed);
-      throw SceneError(file_, key_path(name), message + line_suffix(key.source()));
-    }
-  }
-
-  const std::string& file() const { return file_; }
-  const std::string& path() const { return path_; }
-
-  std::string key_path(std::string_view key) const {
-    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
-  }
-
-  const toml::node* find(std::string_view key) const { return table_.get(key); }
-  bool has(std::string_view key) const { return find(key) != nullptr; }
-
-  [[noreturn]] void fail(std::string_view key, const std::string& message) const {
-    const toml::node* node = find(key);
-    const toml::source_region& where = node != nullptr ? node->source() : table_.source();
-    throw SceneError(file_, key_path(key), message + line_suffix(where));
-  }
-
-  [[noreturn]] void fail_type(std::string_view key, std::string_view expected) const {
-    fail(key, "expected " + std::string(expected) + ", found " + type_name(*find(key)));
-  }
-
-  [[noreturn]] void fail_missing(std::string_view key, std::string_view expected) const {
-    fail(key, "missing required key " + in_quotes(key) + " (" + std::string(expected) + ")");
-  }
-
-  std::optional<double> number(std::string_view key) const {
-    const toml::node* node = find(key);
-    if (node == nullptr) return std::nullopt;
-    return number_of(*node, key);
-  }
-
-  double required_number(std::string_view key) const {
-    const std::optional<double> value = number(key);
-    if (!value) fail_missing(key, "a number");
-    return *value;
-  }
-
-  std::optional<long long> integer(std::string_view key) const {
-    const toml::node* node = find(key);
-    if (node == nullptr) return std::nullopt;
-    if (!node->is_integer()) fail_type(key, "an integer");
-    return node->as_integer()->get();
-  }
-
-  /// An integer in [min, max], `fallback` if absent (required if no fallback).
-  int bounded_integer(std::string_view key, std::optional<int> fallback, long long min,
-                      long long max) const {
-    const std::optional<long long> value = integer(key);
-    if (!value) {
-      if (!fallback) fail_missing(key, "an integer");
-      return *fallback;
-    }
-    if (*value < min || *value > max) {
-      fail(key, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
-                    "], found " + std::to_string(*value));
-    }
-    return static_cast<int>(*value);
-  }
-
-  std::optional<std::string> string(std::string_view key) const {
-    const toml::node* node = find(key);
-    if (node == nullptr) return std::nullopt;
-    if (!node->is_string()) fail_type(key, "a string");
-    return node->as_string()->get();
-  }
-
-  std::string required_string(std::string_view key) const {
-    const std::optional<std::string> value = string(key);
-    if (!value) fail_missing(key, "a string");
-    return *value;
-  }
-
-  bool boolean(std::string_view key, bool fallback) const {
-    const toml::node* node = find(key);
-    if (node == nullptr) return fallback;
-    if (!node->is_boolean()) fail_type(key, "a boolean (true or false)");
-    return node->as_boolean()->get();
-  }
-
-  std::optional<Vec3> vector(std::string_view key) const {
-    const toml::node* node = find(key);
-    if (node == nullptr) return std::nullopt;
-    const toml::array* array = node->as_array();
-    if (array == nullptr || array->size() != 3) {
-      fail(key,
-           "expected an array of 3 numbers [x, y, z], found " +
-               (array == nullptr ? type_name(*node)
-                                 : "an array of " + std::to_string(array->size()) + " elements"));
-    }
-    Vec3 result;
-    for (int i = 0; i < 3; ++i)
-      result[i] = number_of(*array->get(static_cast<std::size_t>(i)), key);
-    return result;
-  }
-
-  Vec3 required_vector(std::string_view key) const {
-    const std::optional<Vec3> value = vector(key);
-    if (!value) fail_missing(key, "an array of 3 numbers");
-    return *value;
-  }
-
-  /// The tables of an array of tables [[key]] (empty if absent).
-  std::vector<const toml::table*> tables(std::string_view key) const {
-    std::vector<const toml::table*> result;
-    const toml::node* node = find(key);
-    if (node == nullptr) return result;
-    const toml::array* array = node->as_array();
-    if (array == nullptr || !array->is_array_of_tables()) {
-      const std::string written = path_.empty() ? std::string(key) : key_path(key);
-      fail(key, "expected an array of tables [[" + written + "]], found " + type_name(*node));
-    }
-    for (const toml::node& element : *array) result.push_back(element.as_table());
-    return result;
-  }
-
-  /// The table [key], nullptr if absent.
-  const toml::table* table(std::string_view key) const {
-    const toml::node* node = find(key);
-    if (node == nullptr) return nullptr;
-    if (!node->is_table()) fail_type(key, "a table [" + key_path(key) + "]");
-    return node->as_table();
-  }
-
-  void require(std::string_view key, bool condition, std::string_view expected,
-               double found) const {
-    if (!condition)
-      fail(key, "expected " + std::string(expected) + ", found " + format_number(found));
-  }
-
- private:
-  double number_of(const toml::node& node, std::string_view key) const {
-    double value = 0.0;
-    if (node.is_integer()) {
-      value = static_cast<double>(node.as_integer()->get());
-    } else if (node.is_floating_point()) {
-      value = node.as_floating_point()->get();
-    } else {
-      fail(key, "expected a number, found " + type_name(node));
-    }
-    if (!std::isfinite(value)) fail(key, "expected a finite number, found " + format_number(value));
-    return value;
-  }
-
-  const std::string& file_;
-  const toml::table& table_;
-  std::string path_;
-};
-
-std::string indexed(std::string_view name, std::size_t index) {
-  return std::string(name) + "[" + std::to_string(index) + "]";
-}
+using namespace toml_input;
 
 /// Everything the reader needs to resolve names while building the model.
 struct SceneBuilder {
@@ -282,6 +68,9 @@ struct SceneBuilder {
   std::vector<std::string> node_labels;  ///< "BEAM.k" for every global node
   /// Per node and DOF: index of the support holding it, −1 if free.
   std::vector<std::array<int, 6>> support_of;
+  /// Overrides applied while building (SceneOverrides::refine, ::substeps).
+  const SceneOverrides::Factor* refine = nullptr;
+  const SceneOverrides::Factor* substeps = nullptr;
 
   void read(const toml::table& root);
 
@@ -299,6 +88,9 @@ struct SceneBuilder {
   void read_output(const TableReader& root);
 
   int resolve_node(const TableReader& table, std::string_view key) const;
+  /// value × override.factor, or SceneError attributed to the override above `limit`.
+  int multiplied(const TableReader& table, std::string_view key, int value,
+                 const SceneOverrides::Factor& factor, long long limit) const;
   std::string unique_name(const TableReader& table, std::set<std::string>& seen,
                           std::string_view kind) const;
 };
@@ -448,7 +240,8 @@ void SceneBuilder::read_beams(const TableReader& root) {
       reader.fail("name", "beam name " + in_quotes(name) +
                               " must not contain '.' (node references are 'BEAM.start')");
     }
-    const int elements = reader.bounded_integer("elements", std::nullopt, 1, 1000000);
+    int elements = reader.bounded_integer("elements", std::nullopt, 1, 1000000);
+    if (refine != nullptr) elements = multiplied(reader, "elements", elements, *refine, 1000000);
 
     const std::string type_text = reader.string("element_type").value_or("quadratic");
     if (type_text != "linear" && type_text != "quadratic") {
@@ -569,13 +362,30 @@ int SceneBuilder::resolve_node(const TableReader& table, std::string_view key) c
   if (!std::all_of(where.begin(), where.end(), [](char c) { return c >= '0' && c <= '9'; })) {
     table.fail(key, expected_form + ", found " + in_quotes(reference));
   }
-  const std::size_t last = nodes.size() - 1;
+  // Indices are those of the mesh as written; a refined mesh has `factor` times as
+  // many intervals, so index k of the file is the same point as index k × factor.
+  const std::size_t factor = refine != nullptr ? static_cast<std::size_t>(refine->factor) : 1;
+  const std::size_t last = (nodes.size() - 1) / factor;
   if (where.size() > 9 || std::stoul(where) > last) {
     table.fail(key, "node index " + where + " out of range in " + in_quotes(reference) + ": beam " +
-                        in_quotes(beam_name) + " has " + std::to_string(nodes.size()) +
+                        in_quotes(beam_name) + " has " + std::to_string(last + 1) +
                         " nodes (indices 0.." + std::to_string(last) + ")");
   }
-  return nodes[std::stoul(where)];
+  return nodes[std::stoul(where) * factor];
+}
+
+int SceneBuilder::multiplied(const TableReader& table, std::string_view key, int value,
+                             const SceneOverrides::Factor& factor, long long limit) const {
+  const long long product = static_cast<long long>(value) * factor.factor;
+  if (product > limit) {
+    throw SceneError(
+        factor.origin.file, factor.origin.key,
+        "factor " + std::to_string(factor.factor) + " makes " + table.key_path(key) + " of scene " +
+            file + " " + std::to_string(product) + ", above the limit " + std::to_string(limit) +
+            (factor.origin.line > 0 ? " (line " + std::to_string(factor.origin.line) + ")"
+                                    : std::string()));
+  }
+  return static_cast<int>(product);
 }
 
 void SceneBuilder::read_supports(const TableReader& root) {
@@ -750,6 +560,9 @@ void SceneBuilder::read_steps(const TableReader& root) {
     }
     previous_end_time = step.end_time;
     step.substeps = reader.bounded_integer("substeps", std::nullopt, 1, 10000000);
+    if (substeps != nullptr) {
+      step.substeps = multiplied(reader, "substeps", step.substeps, *substeps, 10000000);
+    }
     step.adaptive = reader.boolean("adaptive", true);
     step.max_bisections = reader.bounded_integer("max_bisections", 10, 0, 60);
 
@@ -944,7 +757,122 @@ void SceneBuilder::read_output(const TableReader& root) {
 
 }  // namespace
 
-Scene parse_scene(const std::string& toml_text, const std::string& file) {
+namespace {
+
+/// A TOML path set by an override, with the override.
+struct TouchedKey {
+  std::string path;
+  const OverrideOrigin* origin;
+  std::string value;  ///< as text, for messages
+};
+
+std::string setting_text(const SettingValue& value) {
+  return std::visit(
+      [](const auto& v) -> std::string {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, bool>) {
+          return v ? "true" : "false";
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          return "\"" + v + "\"";
+        } else if constexpr (std::is_same_v<T, double>) {
+          return format_number(v);
+        } else {
+          return std::to_string(v);
+        }
+      },
+      value.value);
+}
+
+void assign(toml::table& table, const std::string& key, const SettingValue& value) {
+  std::visit(
+      [&](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, long long>) {
+          table.insert_or_assign(key, static_cast<int64_t>(v));
+        } else {
+          table.insert_or_assign(key, v);
+        }
+      },
+      value.value);
+}
+
+std::string with_origin_line(const OverrideOrigin& origin) {
+  return origin.line > 0 ? " (line " + std::to_string(origin.line) + ")" : std::string();
+}
+
+/// The canonical name of a formulation given by name or alias, "none", or empty
+/// when unknown (the reader then reports it).
+std::string canonical_formulation(const std::string& name) {
+  if (name == "none") return name;
+  const FormulationEntry* entry = find_formulation(name);
+  return entry == nullptr ? std::string() : entry->name;
+}
+
+/// Writes the value overrides into the tree; returns what they set.
+std::vector<TouchedKey> apply_overrides(toml::table& root, const SceneOverrides& overrides,
+                                        const std::string& file) {
+  std::vector<TouchedKey> touched;
+  if (!overrides.formulation && !overrides.penalty && overrides.settings.empty()) return touched;
+  if (root.get("contact") == nullptr) root.insert("contact", toml::table{});
+  toml::table* contact = root.get("contact")->as_table();
+  if (contact == nullptr) return touched;  // the reader reports "contact" as not a table
+
+  std::string formulation = "none";
+  if (const toml::node* given = contact->get("formulation"); given && given->is_string()) {
+    formulation = canonical_formulation(given->as_string()->get());
+  }
+  if (overrides.formulation) {
+    const SceneOverrides::Formulation& chosen = *overrides.formulation;
+    formulation = canonical_formulation(chosen.name);
+    if (formulation.empty()) {
+      const std::vector<std::string> names = accepted_formulation_names();
+      const std::vector<std::string_view> views(names.begin(), names.end());
+      const std::string_view closest = closest_name(chosen.name, views);
+      throw SceneError(chosen.origin.file, chosen.origin.key,
+                       "unknown formulation " + in_quotes(chosen.name) +
+                           (closest.empty() ? "" : " (did you mean " + in_quotes(closest) + "?)") +
+                           "; registered: " + formulation_names_with_aliases() +
+                           with_origin_line(chosen.origin));
+    }
+    contact->insert_or_assign("formulation", formulation);
+    touched.push_back({"contact.formulation", &chosen.origin, in_quotes(formulation)});
+  }
+  const auto own_table = [&](const std::string& name) -> toml::table* {
+    if (contact->get(name) == nullptr) contact->insert(name, toml::table{});
+    return contact->get(name)->as_table();
+  };
+  if (overrides.penalty) {
+    const SceneOverrides::Penalty& penalty = *overrides.penalty;
+    if (formulation == "none" || formulation.empty()) {
+      throw SceneError(penalty.origin.file, penalty.origin.key,
+                       "scene " + file +
+                           " runs without a contact formulation (formulation = none): a "
+                           "penalty applies to a formulation's contact" +
+                           with_origin_line(penalty.origin));
+    }
+    if (toml::table* own = own_table(formulation)) {
+      own->insert_or_assign("penalty", penalty.value);
+      touched.push_back(
+          {"contact." + formulation + ".penalty", &penalty.origin, format_number(penalty.value)});
+    }
+  }
+  for (const SceneOverrides::Setting& setting : overrides.settings) {
+    std::string name = canonical_formulation(setting.formulation);
+    if (name.empty()) name = setting.formulation;  // unknown: the [contact] reader rejects it
+    toml::table* own = own_table(name);
+    if (own == nullptr) continue;
+    assign(*own, setting.key, setting.value);
+    touched.push_back(
+        {"contact." + name + "." + setting.key, &setting.origin, setting_text(setting.value)});
+    touched.push_back({"contact." + name, &setting.origin, setting_text(setting.value)});
+  }
+  return touched;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& toml_text, const std::string& file,
+                  const SceneOverrides& overrides) {
   toml::table root;
   try {
     root = toml::parse(toml_text, file);
@@ -954,21 +882,43 @@ Scene parse_scene(const std::string& toml_text, const std::string& file) {
                      "TOML syntax error at line " + std::to_string(at.line) + ", column " +
                          std::to_string(at.column) + ": " + std::string(error.description()));
   }
+  const std::vector<TouchedKey> touched = apply_overrides(root, overrides, file);
   SceneBuilder builder;
   builder.file = file;
   builder.scene.source = file;
-  builder.read(root);
+  if (overrides.refine) builder.refine = &*overrides.refine;
+  if (overrides.substeps) builder.substeps = &*overrides.substeps;
+  try {
+    builder.read(root);
+  } catch (const SceneError& error) {
+    // An error in a value an override set is the override's: name its origin.
+    const TouchedKey* cause = nullptr;
+    for (const TouchedKey& key : touched) {
+      if (key.path == error.key()) {
+        cause = &key;
+        break;
+      }
+    }
+    if (cause == nullptr && overrides.formulation && error.file() == file &&
+        error.key().starts_with("contact")) {
+      cause = &touched.front();  // the formulation chosen for the scene
+    }
+    if (cause == nullptr) throw;
+    throw SceneError(cause->origin->file, cause->origin->key,
+                     error.message() + " [" + cause->path + " = " + cause->value +
+                         " set in scene " + file + "]" + with_origin_line(*cause->origin));
+  }
   return std::move(builder.scene);
 }
 
-Scene read_scene(const std::filesystem::path& file) {
+Scene read_scene(const std::filesystem::path& file, const SceneOverrides& overrides) {
   std::ifstream stream(file, std::ios::binary);
   if (!std::filesystem::is_regular_file(file) || !stream) {
     throw SceneError(file.string(), "", "cannot open the scene file (does it exist?)");
   }
   std::ostringstream text;
   text << stream.rdbuf();
-  Scene scene = parse_scene(text.str(), file.string());
+  Scene scene = parse_scene(text.str(), file.string(), overrides);
   scene.source = file;
   return scene;
 }

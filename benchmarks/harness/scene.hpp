@@ -1,10 +1,14 @@
 // A benchmark scene: the beam model, contact settings and output options read
 // from a TOML file (benchmarks/scenes/**.toml; format in benchmarks/scenes/README.md).
 // Bad input throws SceneError naming the file, the key and what was expected,
-// before anything is solved or written.
+// before anything is solved or written. SceneOverrides change a scene before its
+// model is built (suite sweeps, command-line options); a bad override is reported
+// with the same message as the file itself would get, naming where the override
+// came from (suite file and sweep key, or the command-line option).
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,9 +23,11 @@ class SceneError : public std::runtime_error {
   SceneError(const std::string& file, const std::string& key, const std::string& message);
   const std::string& file() const { return file_; }
   const std::string& key() const { return key_; }
+  /// The message without the file and key prefix.
+  const std::string& message() const { return message_; }
 
  private:
-  std::string file_, key_;
+  std::string file_, key_, message_;
 };
 
 struct OutputSettings {
@@ -53,9 +59,52 @@ struct Scene {
   std::vector<ReferenceValue> references;
 };
 
-/// Read and validate a scene file.
-Scene read_scene(const std::filesystem::path& file);
+/// Where an override comes from, for messages: a suite file and the key of its
+/// sweep ("runs[0].sweep.penalty", line 12), or "command line" and the option.
+struct OverrideOrigin {
+  std::string file;
+  std::string key;
+  int line = 0;  ///< 0: no line
+};
+
+/// Changes applied to a scene's TOML tree before the model is built, so that the
+/// same reader validates them (same messages, attributed to `origin`):
+///   formulation  [contact] formulation = name ("none", a registered name or alias)
+///   penalty      the selected formulation's own [contact.<name>] penalty (its unit)
+///   refine       every [[beam]] elements × factor; node references "BEAM.<k>" follow
+///                the refinement (k × factor: the same point of the beam)
+///   substeps     every [[step]] substeps × factor
+///   settings     [contact.<formulation>] <key> = value (a key of that formulation)
+struct SceneOverrides {
+  struct Formulation {
+    std::string name;
+    OverrideOrigin origin;
+  };
+  struct Penalty {
+    double value = 0.0;
+    OverrideOrigin origin;
+  };
+  struct Factor {
+    int factor = 1;
+    OverrideOrigin origin;
+  };
+  struct Setting {
+    std::string formulation;  ///< name or alias
+    std::string key;
+    SettingValue value;
+    OverrideOrigin origin;
+  };
+  std::optional<Formulation> formulation;
+  std::optional<Penalty> penalty;
+  std::optional<Factor> refine;
+  std::optional<Factor> substeps;
+  std::vector<Setting> settings;
+};
+
+/// Read and validate a scene file, with `overrides` applied.
+Scene read_scene(const std::filesystem::path& file, const SceneOverrides& overrides = {});
 /// Read and validate a scene given as TOML text (`file` is only used in messages).
-Scene parse_scene(const std::string& toml_text, const std::string& file);
+Scene parse_scene(const std::string& toml_text, const std::string& file,
+                  const SceneOverrides& overrides = {});
 
 }  // namespace bc
