@@ -507,7 +507,8 @@ TEST(CliTest, UsageErrorsExitWithTwoAndWriteNothing) {
       {"run", scene, "--no-such-option"},   // unknown option
       {"run", scene, "--penalty"},          // option without its value
       {"run", scene, "--penalty", "lots"},  // value of the wrong type
-      {"suite", "no_such_suite"},           // unknown suite
+      {"bench", "no_such_suite"},           // unknown suite
+      {"suite", "no_such_suite"},           // the same through the alias
   };
   for (const std::vector<std::string>& args : usages) {
     const CliRun run = run_cli(sandbox, args);
@@ -528,10 +529,13 @@ TEST(CliTest, HelpListsTheExitCodesAndShowsDefaults) {
         "3  an output file or folder could not be written", "4  internal error"}) {
     EXPECT_NE(help.out.find(line), std::string::npos) << line << "\n" << help.out;
   }
-  const CliRun suite_help = run_cli(sandbox, {"suite", "--help"});
-  EXPECT_EQ(suite_help.exit_code, 0);
-  EXPECT_NE(suite_help.out.find("=results"), std::string::npos) << suite_help.out;
-  EXPECT_NE(suite_help.out.find("=runs"), std::string::npos) << suite_help.out;
+  const CliRun bench_help = run_cli(sandbox, {"bench", "--help"});
+  EXPECT_EQ(bench_help.exit_code, 0);
+  EXPECT_NE(bench_help.out.find("default: results/<suite>"), std::string::npos) << bench_help.out;
+  EXPECT_NE(bench_help.out.find("default: runs/<suite>"), std::string::npos) << bench_help.out;
+  for (const char* option : {"--jobs", "--shard", "--filter", "--dry-run", "--force"}) {
+    EXPECT_NE(bench_help.out.find(option), std::string::npos) << option << "\n" << bench_help.out;
+  }
   const CliRun run_help = run_cli(sandbox, {"run", "--help"});
   EXPECT_NE(run_help.out.find("msms"), std::string::npos) << run_help.out;
   const CliRun version = run_cli(sandbox, {"--version"});

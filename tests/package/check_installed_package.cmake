@@ -21,7 +21,10 @@ foreach(installed
     include/beamcontact/benchmarks/harness/scene.hpp
     lib/cmake/beamcontact/beamcontactConfig.cmake
     share/beamcontact/scenes/paper/cantilever_case1.toml
-    share/beamcontact/schemas/summary.schema.json)
+    share/beamcontact/schemas/summary.schema.json
+    share/beamcontact/schemas/suite.schema.json
+    share/beamcontact/suites/default.toml
+    share/beamcontact/plots/suite_figures.py)
   if(NOT EXISTS "${prefix}/${installed}")
     message(FATAL_ERROR "not installed: ${installed}")
   endif()
@@ -34,11 +37,14 @@ run_step("run the consumer" "${WORK_DIR}/consumer/beamcontact_consumer")
 message(STATUS "${step_output}")
 
 # The installed program finds the installed data: `check` a shipped scene by its
-# installed path, and a suite by name (it must not need the source tree).
+# installed path, and run a suite by name (it must not need the source tree).
 run_step("installed beamcontact check"
          "${prefix}/bin/beamcontact" check "${prefix}/share/beamcontact/scenes/paper/cantilever_case1.toml")
-run_step("installed beamcontact suite"
-         "${prefix}/bin/beamcontact" suite validation --results "${WORK_DIR}/results" --runs "${WORK_DIR}/runs")
-if(NOT EXISTS "${WORK_DIR}/results/validation/README.md")
-  message(FATAL_ERROR "the installed suite wrote no results/validation/README.md")
-endif()
+run_step("installed beamcontact bench"
+         "${prefix}/bin/beamcontact" bench validation --out "${WORK_DIR}/results/validation"
+         --runs "${WORK_DIR}/runs/validation" --no-figures)
+foreach(written README.md runs.csv table.tex)
+  if(NOT EXISTS "${WORK_DIR}/results/validation/${written}")
+    message(FATAL_ERROR "the installed bench wrote no results/validation/${written}")
+  endif()
+endforeach()
