@@ -9,7 +9,8 @@ find_package(GTest REQUIRED CONFIG)
 include(GoogleTest)
 
 # Test files that run the built programs or whole scenes.
-set(BEAMCONTACT_INTEGRATION_TESTS cli_test validation_test schema_test paper_regression_test)
+set(BEAMCONTACT_INTEGRATION_TESTS cli_test bench_test validation_test schema_test
+    paper_regression_test)
 
 # Oracles and helpers shared by the tests (tests/support/): not part of the program.
 file(GLOB TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/support/*.cpp)
@@ -36,9 +37,11 @@ foreach(test_source IN LISTS TEST_SOURCES)
                        PROPERTIES TIMEOUT 900 LABELS ${label})
 endforeach()
 # The command-line tests run the program, so it must be built first.
-if(TARGET cli_test)
-  add_dependencies(cli_test beamcontact)
-endif()
+foreach(program_test cli_test bench_test)
+  if(TARGET ${program_test})
+    add_dependencies(${program_test} beamcontact)
+  endif()
+endforeach()
 
 # The installed package: install into the build tree, build a small consumer
 # against it with find_package(beamcontact), run the consumer and the installed

@@ -1,7 +1,9 @@
 // The JSON Schemas in docs/schemas/ describe what the program reads and writes:
 // every shipped scene and the README's example scene satisfy scene.schema.json,
 // a scene with an unknown key or a wrong type does not, and the summary.json of
-// real runs (with and without contact) satisfies summary.schema.json. The check
+// real runs (with and without contact) satisfies summary.schema.json; every shipped
+// suite and docs/harness.md's example satisfy suite.schema.json, a suite with an
+// unknown key or a wrong type does not. The check
 // runs tests/support/validate_json.py with the python3 found at configure time
 // (Debian's python3-jsonschema).
 #include <gtest/gtest.h>
@@ -123,6 +125,35 @@ TEST(SchemaTest, TheSceneSchemaContactTablesMatchTheRegistry) {
     std::sort(keys.begin(), keys.end());
     std::sort(expected.begin(), expected.end());
     EXPECT_EQ(keys, expected) << "[contact." << entry.name << "]";
+  }
+}
+
+TEST(SchemaTest, EveryShippedSuiteAndTheDocumentedExampleSatisfyTheSuiteSchema) {
+  std::vector<fs::path> suites;
+  for (const auto& entry : fs::directory_iterator(kSource / "benchmarks" / "suites")) {
+    if (entry.path().extension() == ".toml") suites.push_back(entry.path());
+  }
+  ASSERT_GE(suites.size(), 7u);
+  const std::string harness = read_text(kSource / "docs" / "harness.md");
+  const std::size_t begin = harness.find("```toml\n");
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = harness.find("```", begin + 8);
+  const fs::path example = scratch("suites") / "example.toml";
+  std::ofstream(example) << harness.substr(begin + 8, end - begin - 8);
+  suites.push_back(example);
+  EXPECT_EQ(validate(kSchemas / "suite.schema.json", suites), 0);
+}
+
+TEST(SchemaTest, TheSuiteSchemaRejectsUnknownKeysAndWrongTypes) {
+  const fs::path folder = scratch("bad_suites");
+  std::ofstream(folder / "unknown_key.toml")
+      << "[[runs]]\nscenes = [\"paper/*.toml\"]\nformulation = \"msms\"\n";
+  std::ofstream(folder / "wrong_type.toml")
+      << "[[runs]]\nscenes = [\"paper/*.toml\"]\n[runs.sweep]\nrefine = [1.5]\n";
+  std::ofstream(folder / "bad_picture.toml")
+      << "[[runs]]\nscenes = [\"a.toml\"]\n[[picture]]\nscene = \"a.toml\"\ntimes = [-1]\n";
+  for (const char* file : {"unknown_key.toml", "wrong_type.toml", "bad_picture.toml"}) {
+    EXPECT_EQ(validate(kSchemas / "suite.schema.json", {folder / file}), 1) << file;
   }
 }
 
