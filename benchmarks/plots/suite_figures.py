@@ -26,6 +26,7 @@ import os
 import sys
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -77,6 +78,27 @@ def by_scene(rows):
     return scenes
 
 
+def plain_log_axes(ax, xs, ys):
+    """Log-log axes spanning at least a factor 4 around the data, ticks at 1, 2, 5 × 10^k."""
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    for values, set_limits, axis in ((xs, ax.set_xlim, ax.xaxis), (ys, ax.set_ylim, ax.yaxis)):
+        low, high = min(values), max(values)
+        middle = math.sqrt(low * high)
+        low, high = min(low / 1.3, middle / 2.0), max(high * 1.3, middle * 2.0)
+        set_limits(low, high)
+        decades = math.log10(high / low)
+        axis.set_minor_locator(matplotlib.ticker.LogLocator(subs="auto"))
+        axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        if decades > 2.5:  # wide: decades only, as powers of ten
+            axis.set_major_locator(matplotlib.ticker.LogLocator(numticks=7))
+            axis.set_major_formatter(matplotlib.ticker.LogFormatterSciNotation())
+        else:
+            subs = (1.0, 3.0) if decades > 1.2 else (1.0, 2.0, 5.0)
+            axis.set_major_locator(matplotlib.ticker.LogLocator(subs=subs))
+            axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:.3g}"))
+
+
 def grid(count, width=4.6, height=3.6):
     columns = min(3, count)
     lines = int(math.ceil(count / columns))
@@ -119,8 +141,7 @@ def time_vs_error(out, rows, figures):
                 linewidth=0.8, zorder=2, label="Pareto front")
         ax.scatter([e for e, _ in front], [t for _, t in front], facecolors="none",
                    edgecolors="black", s=90, zorder=4)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+        plain_log_axes(ax, [e for e, _, _ in points], [t for _, t, _ in points])
         kinds = sorted({r.get("error_kind") or "" for _, _, r in points})
         ax.set_xlabel(f"{kinds[0]} error" if len(kinds) == 1 and kinds[0] else "error")
         ax.set_ylabel("wall time [s]")
@@ -216,8 +237,7 @@ def cost_per_iteration(out, rows, figures):
         ax.plot(10 ** grid_x, 10 ** (intercept + slope * grid_x), "k--", linewidth=0.8,
                 label=f"fit: slope {slope:.2f}")
         slope_text = f"the least-squares line of log(cost) on log(contacts) has slope {slope:.2f}"
-    ax.set_xscale("log")
-    ax.set_yscale("log")
+    plain_log_axes(ax, [c for c, _, _ in points], [1e3 * t for _, t, _ in points])
     ax.set_xlabel("active contacts, mean over the converged sub-steps")
     ax.set_ylabel("solve time per Newton iteration [ms]")
     ax.grid(True, which="both", alpha=0.3)
