@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -708,6 +709,58 @@ TEST(BenchCommandTest, MergedShardsGiveTheTablesOfTheUnshardedRun) {
       sandbox.run({"merge", "twice", "shard1", "shard1", "shard2", "--no-figures"});
   EXPECT_EQ(twice.exit_code, kExitBadInput) << twice.err;
   EXPECT_NE(twice.err.find("the shards overlap"), std::string::npos) << twice.err;
+}
+
+TEST(BenchCommandTest, TheProgressBarIsShownOnlyOnATerminal) {
+  const BenchSandbox sandbox;
+  const std::vector<std::string> args{"bench", "tiny", "--no-figures", "--jobs", "1"};
+  const CliRun piped = sandbox.run(args);
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(piped.err.find('\r'), std::string::npos) << piped.err;
+  EXPECT_NE(piped.err.find("[5/5] "), std::string::npos) << piped.err;  // one line per run
+
+  // The same on a pseudo-terminal (stderr only): the bar is rewritten in place.
+  const int master = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_TRUE(master >= 0 && grantpt(master) == 0 && unlockpt(master) == 0);
+  const std::string slave = ptsname(master);
+  std::vector<std::string> argv_text{kBinary, "bench",   "tiny",   "--no-figures", "--force",
+                                     "--out", "tty_out", "--runs", "tty_runs"};
+  std::vector<char*> argv;
+  for (std::string& arg : argv_text) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  const std::string work = sandbox.work().string();
+  const pid_t child = fork();
+  if (child == 0) {
+    setsid();
+    const int terminal = open(slave.c_str(), O_RDWR);
+    const int null = open("/dev/null", O_RDWR);
+    if (terminal < 0 || null < 0 || chdir(work.c_str()) != 0) _exit(127);
+    dup2(null, 0);
+    dup2(null, 1);
+    dup2(terminal, 2);
+    close(master);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  std::string shown;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t count = read(master, buffer, sizeof buffer);
+    if (count > 0) {
+      shown.append(buffer, static_cast<std::size_t>(count));
+    } else if (!(count < 0 && errno == EINTR)) {
+      break;  // EIO once the child closed the terminal
+    }
+  }
+  close(master);
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << shown;
+  EXPECT_NE(shown.find("\r[###"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("5/5 runs"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("elapsed 0:"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("ETA "), std::string::npos) << shown;
+  EXPECT_EQ(shown.find("[1/5] "), std::string::npos) << shown;
 }
 
 TEST(BenchCommandTest, ARunThatCannotConvergeIsListedAndExitsWithOne) {
