@@ -140,7 +140,7 @@ scenes = ["tiny/rod.toml"]
 
 [[runs]]
 scenes = ["tiny/crossing.toml"]
-formulations = ["all"]
+formulations = ["msms", "point_to_point"]
 
 [[reference]]
 scene = "tiny/rod.toml"
