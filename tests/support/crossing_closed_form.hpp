@@ -1,5 +1,5 @@
-// The closed form of two crossing cantilevers pressed together (docs/formulation.md
-// (7.4), benchmarks/scenes/validation/crossing_cantilevers_*.toml): the contact force
+// Test view of the closed form of two crossing cantilevers pressed together
+// (docs/formulation.md (7.4), benchmarks/harness/analytic.hpp): the contact force
 // F = δ₀ / (c_A + c_B + 1/ε) with each cantilever's Timoshenko compliance at the
 // crossing, c = L³/(3 E I₁) + L/(k G A). Beam 0 (A) along x, beam 1 (B) along y above
 // it, both clamped at their start; the first step moves B's clamp by (0, 0, −d).
@@ -21,10 +21,8 @@ struct CrossingGeometry {
   Vec3 clamp_a = Vec3::Zero(), clamp_b = Vec3::Zero();          ///< reference positions
 };
 
-/// Timoshenko compliance of beam `beam` at distance `length` from its clamp for a
-/// vertical force, its section's b semi-axis vertical [m/N].
-double timoshenko_compliance(const Scene& scene, int beam, double length);
-
+/// The closed-form data (benchmarks/harness/analytic.hpp, the one implementation) and
+/// the section data the tests also check.
 CrossingGeometry crossing_geometry(const Scene& scene);
 
 /// F [N] for a point penalty ε [N/m]; the rigid limit δ₀/(c_A + c_B) for ε = ∞.
