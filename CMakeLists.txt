@@ -34,6 +34,7 @@ find_package(fcl 0.7 REQUIRED CONFIG)
 find_package(tomlplusplus REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+find_package(ZLIB REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/beamcontact_cholmod.cmake)
 beamcontact_find_python()
 
@@ -96,7 +97,7 @@ target_link_libraries(formulations PUBLIC beams PRIVATE fcl ccd)
 file(GLOB HARNESS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/benchmarks/harness/*.cpp)
 beamcontact_library(harness beamcontact_harness ${HARNESS_SOURCES})
 target_link_libraries(harness PUBLIC formulations PRIVATE tomlplusplus::tomlplusplus
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_include_directories(harness PRIVATE ${BEAMCONTACT_GENERATED_DIR})
 add_dependencies(harness beamcontact_build_commit)
 

@@ -190,7 +190,8 @@ double model_size(const Model& model) {
 
 struct AttemptOutcome {
   bool converged = false;
-  int iterations = 0;
+  int iterations = 0;          ///< linear solves
+  double first_l_error = 0.0;  ///< L-error at iteration 0 (prescribed increment imposed)
   std::string failure;
 };
 
@@ -237,6 +238,8 @@ class Solver {
       const AttemptOutcome outcome = attempt(step, constraints, dt_try / span, new_time);
       result_.newton_iterations += outcome.iterations;
       if (outcome.converged) {
+        paper_first_l_sum_ += outcome.first_l_error;
+        ++paper_first_l_count_;
         finish_substep(constraints, new_time, outcome.iterations, pending_bisections);
         pending_bisections = 0;
         time = new_time;
@@ -318,15 +321,14 @@ class Solver {
       for (int dof = 0; dof < model_.dof_count(); ++dof) {
         if (!constraints.constrained[dof]) l_error = std::max(l_error, std::abs(residual[dof]));
       }
-      const double force_scale = residual.lpNorm<Eigen::Infinity>();
-      const double tolerance = std::max(
-          {settings.residual_tolerance, settings.relative_tolerance * force_scale, roundoff_});
-      if (iteration > 0 && observer_.on_iteration) {
+      if (observer_.on_iteration) {
         observer_.on_iteration(NewtonRecord{substep, time, iteration, l_error, d_error});
       }
-      const bool small_increment = d_error <= settings.increment_tolerance * size_;
-      if (l_error <= tolerance &&
-          (iteration == 0 || small_increment || l_error <= 1e-3 * tolerance)) {
+      if (iteration == 0) outcome.first_l_error = l_error;
+      const bool converged = settings.convergence == ConvergenceTest::paper
+                                 ? paper_test(iteration, l_error, outcome.first_l_error)
+                                 : strict_test(iteration, l_error, d_error, residual);
+      if (converged) {
         outcome.converged = true;
         return outcome;
       }
@@ -344,15 +346,55 @@ class Solver {
       }
       outcome.iterations = iteration + 1;
       d_error = delta.lpNorm<Eigen::Infinity>();
+      last_delta_.setZero(model_.dof_count());
       for (int dof = 0; dof < model_.dof_count(); ++dof) {
         const int reduced = constraints.free_index[dof];
-        if (reduced >= 0) state_.increment[dof] += delta[reduced];
+        if (reduced >= 0) {
+          state_.increment[dof] += delta[reduced];
+          last_delta_[dof] = delta[reduced];
+        }
       }
       if (!rotations_within_step_limit()) {
         outcome.failure = "a nodal rotation increment reached 0.9 pi";
         return outcome;
       }
     }
+  }
+
+  // (2.25): L ≤ τ and (k = 0 or D ≤ τ_D X or L ≤ 10⁻³ τ), τ from (2.24).
+  bool strict_test(int iteration, double l_error, double d_error,
+                   const Eigen::VectorXd& residual) const {
+    const SolverSettings& settings = model_.solver;
+    const double force_scale = residual.lpNorm<Eigen::Infinity>();
+    const double tolerance = std::max(
+        {settings.residual_tolerance, settings.relative_tolerance * force_scale, roundoff_});
+    const bool small_increment = d_error <= settings.increment_tolerance * size_;
+    return l_error <= tolerance &&
+           (iteration == 0 || small_increment || l_error <= 1e-3 * tolerance);
+  }
+
+  // (2.25a), the paper code's test: L ≤ max(κ · mean of the first-iteration L-errors
+  // of the converged sub-steps and this one, τ_ro), and for k ≥ 1 the Newton
+  // increment of this iteration, ‖Δu‖∞ and ‖Δα‖∞ separately, at most κ times the
+  // largest current total displacement and total rotation of a node.
+  bool paper_test(int iteration, double l_error, double first_l_error) const {
+    const double kappa = model_.solver.paper_tolerance;
+    const double mean_first =
+        (paper_first_l_sum_ + first_l_error) / static_cast<double>(paper_first_l_count_ + 1);
+    if (l_error > std::max(kappa * mean_first, roundoff_)) return false;
+    if (iteration == 0) return true;
+    double displacement = 0.0, rotation = 0.0, step_u = 0.0, step_alpha = 0.0;
+    for (int node = 0; node < static_cast<int>(model_.nodes.size()); ++node) {
+      displacement = std::max(displacement, total_displacement(model_, state_, node).norm());
+      const Vec3 alpha = state_.rodrigues_increment(node);
+      const double angle = 2.0 * std::atan(0.5 * alpha.norm());
+      rotation = std::max(rotation, state_.rotation_total[node].norm() + angle);
+      step_u =
+          std::max(step_u, last_delta_.segment(kDofsPerNode * node, 3).lpNorm<Eigen::Infinity>());
+      step_alpha = std::max(
+          step_alpha, last_delta_.segment(kDofsPerNode * node + 3, 3).lpNorm<Eigen::Infinity>());
+    }
+    return step_u <= kappa * displacement && step_alpha <= kappa * rotation;
   }
 
   bool rotations_within_step_limit() const {
@@ -465,6 +507,9 @@ class Solver {
   std::vector<int> pattern_rows_, pattern_cols_, pattern_slots_;
   int pattern_constraints_ = 0;
   int constraint_sets_ = 0;
+  double paper_first_l_sum_ = 0.0;  ///< Σ first-iteration L-errors of converged sub-steps
+  int paper_first_l_count_ = 0;
+  Eigen::VectorXd last_delta_;  ///< the last Newton increment, all DOFs (0 on supports)
   double size_;
   double roundoff_;
   SolveResult result_;

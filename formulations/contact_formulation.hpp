@@ -69,6 +69,12 @@ struct ContactStatistics {
   double max_penetration = 0.0;  ///< ≥ 0 [m]
   double broad_phase_time_s = 0.0;
   double contact_time_s = 0.0;
+  /// Candidate pairs over every contact evaluation (every Newton iteration): offered
+  /// by the broad phase, screened out before their local problems (6.4a), evaluated.
+  long pairs_offered = 0;
+  long pairs_screened = 0;
+  long pairs_evaluated = 0;
+  double pair_evaluation_time_s = 0.0;  ///< in the formulations' pair evaluations
 };
 
 class ContactFormulation : public ForceContribution {

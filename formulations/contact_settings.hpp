@@ -38,6 +38,7 @@ struct ContactSettings {
   double penalty = 0.0;      ///< ε of [contact] [N/m]; formulations derive their own from it
   std::string penalty_rule;  ///< how the penalty was chosen (documentation)
   double margin = -1.0;      ///< broad-phase inflation [m]; < 0: automatic ((6.4))
+  bool screen = true;        ///< capsule screen of candidate pairs before their local solve (6.4a)
   std::map<std::string, FormulationTable, std::less<>> tables;  ///< by canonical name
 };
 

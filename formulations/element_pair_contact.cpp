@@ -5,6 +5,8 @@
 #include <span>
 #include <utility>
 
+#include "formulations/search/centerline.hpp"
+
 namespace bc {
 namespace {
 
@@ -167,16 +169,50 @@ bool neighbouring_pairs(const Model& model, const CandidatePair& p, const Candid
 
 }  // namespace
 
+bool ElementPairContact::capsules_apart(const Model& model, const ModelState& state,
+                                        const CandidatePair& pair) const {
+  const auto chord = [&](int index, Vec3& start, Vec3& end) {
+    const Element& element = model.elements[index];
+    start = state.position(element.nodes[0]);
+    end = state.position(element.nodes[1]);
+    double reach = model.section_of(element).bounding_radius();
+    if (element.type == ElementType::quadratic) {
+      reach += (state.position(element.nodes[2]) - 0.5 * (start + end)).norm();
+    }
+    return reach;
+  };
+  Vec3 a0, a1, b0, b1;
+  const double reach = chord(pair.element_a, a0, a1) + chord(pair.element_b, b0, b1);
+  const Eigen::Vector2d st = chord_closest_parameters(a0, a1, b0, b1);
+  const Vec3 on_a = 0.5 * (1.0 - st[0]) * a0 + 0.5 * (1.0 + st[0]) * a1;
+  const Vec3 on_b = 0.5 * (1.0 - st[1]) * b0 + 0.5 * (1.0 + st[1]) * b1;
+  // The broad-phase margin is kept: a pair that comes within it of touching is still
+  // evaluated and acquires a separated history before it touches, as without the
+  // screen. A relative allowance keeps the test conservative against round-off.
+  const double kept = reach + broad_phase_->margin() + activation_gap();
+  return (on_a - on_b).norm() > kept * (1.0 + 1e-9);
+}
+
 void ElementPairContact::evaluate(const Model& model, const ModelState& state,
                                   const CandidatePair& pair, bool with_tangent,
                                   std::vector<CandidatePair>& handed_to) {
   const std::uint64_t pair_key = key(pair);
-  static const PairHistories kNone;
   const auto found = trial_history_.find(pair_key);
-  const PairHistories before = found == trial_history_.end() ? kNone : found->second;
+  const bool acted = found != trial_history_.end() &&
+                     std::any_of(found->second.begin(), found->second.end(),
+                                 [](const ContactPointHistory& h) { return h.active; });
+  if (settings_.screen && !acted && capsules_apart(model, state, pair)) {
+    ++statistics_.pairs_screened;  // its histories stay as they were
+    return;
+  }
+  ++statistics_.pairs_evaluated;
+  PairHistories before;
+  if (found != trial_history_.end()) before = found->second;
   const std::size_t first = contributions_.size();
   evaluation_.reset(&contributions_, with_tangent);
+  const auto evaluation_start = Clock::now();
   evaluate_pair(model, state, pair, before, with_tangent, evaluation_);
+  statistics_.pair_evaluation_time_s += seconds_since(evaluation_start);
   for (int s = 0; s < kLocalStatusCount; ++s) {
     trial_status_counts_[s] += evaluation_.status_counts()[s];
   }
@@ -229,6 +265,7 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
   records_.clear();
   carried_before_.clear();
   const std::vector<CandidatePair>& candidates = broad_phase_->candidates();
+  statistics_.pairs_offered += static_cast<long>(candidates.size());
 
   // 1. Evaluate every candidate. A pair that received a contact from a neighbour
   //    after its own evaluation in this pass is evaluated again at once (its earlier

@@ -156,8 +156,16 @@ class ElementPairContact : public ContactFormulation {
                                                               int side_a, int side_b,
                                                               bool swapped) const;
 
+  /// The largest positive gap at which the formulation's law still acts [m] (0 for a
+  /// penalty acting only on penetration). The capsule screen (6.4a) keeps every pair
+  /// whose enclosures come closer than this.
+  virtual double activation_gap() const { return 0.0; }
+
  private:
   static std::uint64_t key(const CandidatePair& pair);
+  /// (6.4a): the capsules around the two element chords, radius R + sagitta, are more
+  /// than the margin plus activation_gap() apart, so no point of the pair can act.
+  bool capsules_apart(const Model& model, const ModelState& state, const CandidatePair& pair) const;
   /// Evaluate one pair; its contributions are appended to contributions_, the
   /// neighbours its contacts were handed to (if any) to `handed_to`.
   void evaluate(const Model& model, const ModelState& state, const CandidatePair& pair,

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config
   libeigen3-dev libsuitesparse-dev libfcl-dev libccd-dev libnlopt-cxx-dev
   libbenchmark-dev libgtest-dev libgmock-dev
-  libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
+  libtomlplusplus-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
   python3-matplotlib python3-numpy python3-jsonschema python3-meshio
   clang-format git)
 missing=()

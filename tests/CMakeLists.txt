@@ -9,13 +9,13 @@ find_package(GTest REQUIRED CONFIG)
 include(GoogleTest)
 
 # Test files that run the built programs or whole scenes.
-set(BEAMCONTACT_INTEGRATION_TESTS cli_test bench_test validation_test schema_test
+set(BEAMCONTACT_INTEGRATION_TESTS cli_test bench_test validation_test schema_test paraview_output_test
     paper_regression_test characterization_test)
 
 # Oracles and helpers shared by the tests (tests/support/): not part of the program.
 file(GLOB TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/support/*.cpp)
 add_library(beamcontact_test_support STATIC ${TEST_SUPPORT_SOURCES})
-target_link_libraries(beamcontact_test_support PUBLIC harness GTest::gtest PRIVATE beamcontact_flags)
+target_link_libraries(beamcontact_test_support PUBLIC harness GTest::gtest PRIVATE ZLIB::ZLIB beamcontact_flags)
 
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
 foreach(test_source IN LISTS TEST_SOURCES)
@@ -27,7 +27,8 @@ foreach(test_source IN LISTS TEST_SOURCES)
     BEAMCONTACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BEAMCONTACT_BINARY_DIR="${PROJECT_BINARY_DIR}"
     BEAMCONTACT_TEST_PYTHON="${BEAMCONTACT_PYTHON}"
-    BEAMCONTACT_TEST_PYTHON_HAS_JSONSCHEMA=$<BOOL:${BEAMCONTACT_PYTHON_HAS_JSONSCHEMA}>)
+    BEAMCONTACT_TEST_PYTHON_HAS_JSONSCHEMA=$<BOOL:${BEAMCONTACT_PYTHON_HAS_JSONSCHEMA}>
+    BEAMCONTACT_TEST_PYTHON_HAS_MESHIO=$<BOOL:${BEAMCONTACT_PYTHON_HAS_MESHIO}>)
   if(test_name IN_LIST BEAMCONTACT_INTEGRATION_TESTS)
     set(label integration)
   else()

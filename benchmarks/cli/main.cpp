@@ -1,5 +1,6 @@
 // beamcontact: the command line of the benchmark harness.
 //   beamcontact run SCENE [--out DIR] [--formulation F] [--penalty EPS] [--refine N]
+//                         [--convergence strict|paper]
 //                   [--substeps-factor N] [--set FORMULATION.KEY=VALUE]... [--no-vtk]
 //                   [--snapshot-times T,...] [--quiet]
 //   beamcontact check SCENE...
@@ -54,6 +55,7 @@ struct RunArguments {
   std::optional<double> penalty;
   std::optional<int> refine;
   std::optional<int> substeps_factor;
+  std::string convergence;
   std::vector<std::string> settings;
   std::vector<double> snapshot_times;
   bool no_vtk = false;
@@ -117,6 +119,10 @@ int run_command(const RunArguments& arguments) {
   if (arguments.substeps_factor) {
     overrides.substeps =
         bc::SceneOverrides::Factor{*arguments.substeps_factor, from("--substeps-factor")};
+  }
+  if (!arguments.convergence.empty()) {
+    overrides.convergence =
+        bc::SceneOverrides::Convergence{arguments.convergence, from("--convergence")};
   }
   for (const std::string& setting : arguments.settings) {
     overrides.settings.push_back(parse_setting(setting));
@@ -219,6 +225,10 @@ int main(int argc, char** argv) {
   run->add_option("--substeps-factor", run_arguments.substeps_factor,
                   "multiply every step's initial sub-step count")
       ->check(CLI::Range(1, 100000));
+  run->add_option("--convergence", run_arguments.convergence,
+                  "Newton convergence test, overrides [solver] convergence: strict, or paper "
+                  "(the paper code's criteria, docs/formulation.md (2.25a))")
+      ->check(CLI::IsMember({"strict", "paper"}));
   run->add_option("--set", run_arguments.settings,
                   "a formulation setting FORMULATION.KEY=VALUE, e.g. msms.local_tolerance=1e-10 "
                   "(repeatable)")

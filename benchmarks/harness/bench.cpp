@@ -293,6 +293,7 @@ int write_outputs(const fs::path& out, json suite_info, bool make_figures) {
   provenance.suite = suite_info.value("suite", std::string());
   provenance.description = suite_info.value("description", std::string());
   provenance.command = suite_info.value("command", std::string());
+  provenance.newton_log_substeps = suite_info.value("newton_log_substeps", 0);
   provenance.provenance = provenance_line();
   write_runs_csv(out / "runs.csv", table);
   write_table_tex(out / "table.tex", table, provenance);
@@ -577,6 +578,7 @@ int run_bench(const BenchOptions& options) {
                                                          {"count", options.shard_count}})
                                                  : json(nullptr)},
                {"expansion_hash", selection.expansion_hash},
+               {"newton_log_substeps", suite.newton_log_substeps},
                {"all_runs", selection.all_names}};
   json here = json::array();
   for (const SuiteRun& run : selection.runs) here.push_back(run.name);

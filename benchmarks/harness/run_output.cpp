@@ -2,6 +2,7 @@
 
 #include "benchmarks/harness/output_files.hpp"
 #include "benchmarks/harness/provenance.hpp"
+#include "benchmarks/harness/vtu_writer.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -46,15 +47,6 @@ void append_number(std::string& out, double value, int digits) {
   char buffer[40];
   const int length = std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
   out.append(buffer, static_cast<std::size_t>(length));
-}
-
-void append_vector(std::string& out, const Vec3& v, int digits) {
-  append_number(out, v.x(), digits);
-  out += ' ';
-  append_number(out, v.y(), digits);
-  out += ' ';
-  append_number(out, v.z(), digits);
-  out += '\n';
 }
 
 /// Number of non-finite entries of a matrix or vector.
@@ -188,6 +180,10 @@ RunRecorder::RunRecorder(const Scene& scene, std::filesystem::path output_dir,
     throw std::invalid_argument("output.vtk_every must be ≥ 1, got " +
                                 std::to_string(output.vtk_every));
   }
+  if (!(output.vtk_interval >= 0.0) || !std::isfinite(output.vtk_interval)) {
+    throw std::invalid_argument("output.vtk_interval must be finite and ≥ 0, got " +
+                                std::to_string(output.vtk_interval));
+  }
   if (output.surface_points_zeta < 1) {
     throw std::invalid_argument("output.surface_points_zeta must be ≥ 1, got " +
                                 std::to_string(output.surface_points_zeta));
@@ -243,7 +239,7 @@ void RunRecorder::record_iteration(const NewtonRecord& record) {
       .number(record.time)
       .integer(record.iteration)
       .number(record.l_error)
-      .number(record.d_error);
+      .optional_number(record.iteration == 0 ? std::nullopt : std::optional(record.d_error));
   if (row.nonfinite() > 0) {
     nonfinite_dropped_ += row.nonfinite();
     return;
@@ -343,7 +339,11 @@ void RunRecorder::record_substep(const SubstepRecord& record, const ModelState& 
   if (!scene_.output.vtk) return;
   Snapshot snapshot{record.substep, record.time, committed_state.position_converged,
                     committed_state.rotation_converged, std::move(finite_contacts)};
-  if (record.substep % scene_.output.vtk_every == 0) {
+  const OutputSettings& output = scene_.output;
+  const bool interval_elapsed =
+      vtk_files_.empty() ||
+      record.time >= vtk_files_.back().time + output.vtk_interval * (1.0 - 1e-9);
+  if (record.substep % output.vtk_every == 0 && interval_elapsed) {
     write_vtu(snapshot);
     pending_last_.reset();
   } else {
@@ -434,7 +434,30 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
       counts[std::string(to_string(static_cast<LocalStatus>(s)))] = statistics.status_counts[s];
     }
     summary["local_status_counts"] = std::move(counts);
+    nlohmann::ordered_json rejected = nlohmann::ordered_json::object();
+    for (int s = 0; s < kLocalStatusCount; ++s) {
+      rejected[std::string(to_string(static_cast<LocalStatus>(s)))] =
+          statistics.rejected_status_counts[s];
+    }
+    summary["rejected_status_counts"] = std::move(rejected);
+    summary["pairs_offered"] = statistics.pairs_offered;
+    summary["pairs_screened"] = statistics.pairs_screened;
+    summary["pairs_evaluated"] = statistics.pairs_evaluated;
   }
+  // Wall time by phase [s]: what the solve spent where (docs/harness.md).
+  nlohmann::ordered_json timings = nlohmann::ordered_json::object();
+  timings["beam_assembly"] = finite_or_null(result.assembly_time_s);
+  if (contact_statistics != nullptr) {
+    const ContactStatistics& statistics = *contact_statistics;
+    timings["broad_phase"] = finite_or_null(statistics.broad_phase_time_s);
+    timings["local_problems"] = finite_or_null(statistics.pair_evaluation_time_s);
+    timings["contact_assembly"] =
+        finite_or_null(std::max(0.0, result.contact_time_s - statistics.broad_phase_time_s -
+                                         statistics.pair_evaluation_time_s));
+  }
+  timings["linear_solve"] = finite_or_null(result.linear_solve_time_s);
+  timings["output"] = finite_or_null(output_time_s_);
+  summary["timings"] = std::move(timings);
   summary["nonfinite_values_dropped"] = nonfinite_dropped_;
   write_file_atomically(output_dir_ / "summary.json", summary.dump(2) + "\n");
 }
@@ -553,115 +576,88 @@ bool RunRecorder::write_vtu(const Snapshot& snapshot) {
       static_cast<long>(model.elements.size()) * output.surface_points_zeta * around;
   const long cell_total = quad_total + static_cast<long>(model.beams.size()) + contact_total;
 
-  std::string out;
-  out.reserve(static_cast<std::size_t>(point_total) * 120 +
-              static_cast<std::size_t>(cell_total) * 40);
-  out +=
-      "<?xml version=\"1.0\"?>\n"
-      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
-      "header_type=\"UInt64\">\n<UnstructuredGrid>\n";
-  out += "<Piece NumberOfPoints=\"" + std::to_string(point_total) + "\" NumberOfCells=\"" +
-         std::to_string(cell_total) + "\">\n";
+  VtuDocument document;
+  document.point_count = point_total;
+  document.cell_count = cell_total;
 
-  out += "<PointData Vectors=\"displacement\" Scalars=\"gap\">\n";
-  out +=
-      "<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" "
-      "format=\"ascii\">\n";
+  VtuArray displacement{"displacement", VtuType::float64, 3, {}, {}};
+  VtuArray contact_force{"contact_force", VtuType::float64, 3, {}, {}};
+  VtuArray gap{"gap", VtuType::float64, 1, {}, {}};
+  std::vector<double>& points = document.points.reals;
+  displacement.reals.reserve(static_cast<std::size_t>(point_total) * 3);
+  points.reserve(static_cast<std::size_t>(point_total) * 3);
+  const auto push = [](std::vector<double>& values, const Vec3& v) {
+    values.insert(values.end(), {v.x(), v.y(), v.z()});
+  };
   for (long i = 0; i < surface_point_total; ++i) {
-    append_vector(out, surface[i] - reference_surface_[i], kVtuDigits);
+    push(displacement.reals, surface[i] - reference_surface_[i]);
+    push(points, surface[i]);
   }
   for (const Beam& beam : model.beams) {
     for (int node : beam.nodes) {
-      append_vector(out, snapshot.positions[node] - model.nodes[node].reference_position,
-                    kVtuDigits);
+      push(displacement.reals, snapshot.positions[node] - model.nodes[node].reference_position);
+      push(points, snapshot.positions[node]);
     }
   }
-  for (long c = 0; c < contact_total; ++c) out += "0 0 0\n";
-  out += "</DataArray>\n";
-  out +=
-      "<DataArray type=\"Float64\" Name=\"contact_force\" NumberOfComponents=\"3\" "
-      "format=\"ascii\">\n";
-  for (long i = 0; i < surface_point_total + centerline_point_total; ++i) out += "0 0 0\n";
+  contact_force.reals.assign(
+      static_cast<std::size_t>(surface_point_total + centerline_point_total) * 3, 0.0);
+  gap.reals.assign(static_cast<std::size_t>(surface_point_total + centerline_point_total), 0.0);
   for (const ContactReport& contact : snapshot.contacts) {
-    append_vector(out, contact.force_on_a, kVtuDigits);
+    push(displacement.reals, Vec3::Zero());
+    push(points, contact.point_a);
+    push(contact_force.reals, contact.force_on_a);
+    gap.reals.push_back(contact.gap);
   }
-  out += "</DataArray>\n";
-  out += "<DataArray type=\"Float64\" Name=\"gap\" format=\"ascii\">\n";
-  for (long i = 0; i < surface_point_total + centerline_point_total; ++i) out += "0\n";
-  for (const ContactReport& contact : snapshot.contacts) {
-    append_number(out, contact.gap, kVtuDigits);
-    out += '\n';
-  }
-  out += "</DataArray>\n</PointData>\n";
+  document.point_data = {std::move(displacement), std::move(contact_force), std::move(gap)};
 
-  out += "<CellData Scalars=\"beam\">\n<DataArray type=\"Int32\" Name=\"beam\" format=\"ascii\">\n";
-  for (const Element& element : model.elements) {
-    const std::string beam = std::to_string(element.beam) + "\n";
-    for (int q = 0; q < output.surface_points_zeta * around; ++q) out += beam;
-  }
-  for (std::size_t b = 0; b < model.beams.size(); ++b) out += std::to_string(b) + "\n";
-  for (const ContactReport& contact : snapshot.contacts)
-    out += std::to_string(contact.beam_a) + "\n";
-  out += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"kind\" format=\"ascii\">\n";
-  for (long q = 0; q < quad_total; ++q) out += std::to_string(kKindSurface) + "\n";
-  for (std::size_t b = 0; b < model.beams.size(); ++b)
-    out += std::to_string(kKindCenterline) + "\n";
-  for (long c = 0; c < contact_total; ++c) out += std::to_string(kKindContact) + "\n";
-  out += "</DataArray>\n</CellData>\n";
-
-  out += "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const Vec3& p : surface) append_vector(out, p, kVtuDigits);
-  for (const Beam& beam : model.beams) {
-    for (int node : beam.nodes) append_vector(out, snapshot.positions[node], kVtuDigits);
-  }
-  for (const ContactReport& contact : snapshot.contacts) {
-    append_vector(out, contact.point_a, kVtuDigits);
-  }
-  out += "</DataArray>\n</Points>\n";
-
+  VtuArray beam_index{"beam", VtuType::int32, 1, {}, {}};
+  VtuArray kind{"kind", VtuType::uint8, 1, {}, {}};
+  std::vector<std::int64_t>& connectivity = document.connectivity.integers;
+  std::vector<std::int64_t>& offsets = document.offsets.integers;
+  std::vector<std::int64_t>& types = document.types.integers;
+  beam_index.integers.reserve(static_cast<std::size_t>(cell_total));
+  connectivity.reserve(static_cast<std::size_t>(quad_total) * 4 +
+                       static_cast<std::size_t>(centerline_point_total + contact_total));
   // Quads (j, i) → (j, i+1) → (j+1, i+1) → (j+1, i): first edge along θ, last along ζ,
   // so the right-hand normal (Γ,θ × Γ,ζ) points outward (docs/formulation.md (3.8)).
-  out += "<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  std::int64_t offset = 0;
   for (std::size_t e = 0; e < model.elements.size(); ++e) {
     const long base = static_cast<long>(e) * stations * around;
     for (int j = 0; j < output.surface_points_zeta; ++j) {
       for (int i = 0; i < around; ++i) {
         const long next = (i + 1) % around;
-        const long p00 = base + static_cast<long>(j) * around + i;
-        const long p01 = base + static_cast<long>(j) * around + next;
-        const long p11 = base + static_cast<long>(j + 1) * around + next;
-        const long p10 = base + static_cast<long>(j + 1) * around + i;
-        out += std::to_string(p00) + ' ' + std::to_string(p01) + ' ' + std::to_string(p11) + ' ' +
-               std::to_string(p10) + '\n';
+        const long row = base + static_cast<long>(j) * around;
+        connectivity.insert(connectivity.end(),
+                            {row + i, row + next, row + around + next, row + around + i});
+        offsets.push_back(offset += 4);
+        types.push_back(kVtkQuad);
+        beam_index.integers.push_back(model.elements[e].beam);
+        kind.integers.push_back(kKindSurface);
       }
     }
   }
   long next_point = surface_point_total;
-  for (const Beam& beam : model.beams) {
-    for (std::size_t k = 0; k < beam.nodes.size(); ++k) {
-      if (k > 0) out += ' ';
-      out += std::to_string(next_point++);
-    }
-    out += '\n';
+  for (std::size_t b = 0; b < model.beams.size(); ++b) {
+    for (std::size_t k = 0; k < model.beams[b].nodes.size(); ++k)
+      connectivity.push_back(next_point++);
+    offsets.push_back(offset += static_cast<std::int64_t>(model.beams[b].nodes.size()));
+    types.push_back(kVtkPolyLine);
+    beam_index.integers.push_back(static_cast<std::int64_t>(b));
+    kind.integers.push_back(kKindCenterline);
   }
-  for (long c = 0; c < contact_total; ++c) out += std::to_string(next_point++) + "\n";
-  out += "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  long offset = 0;
-  for (long q = 0; q < quad_total; ++q) {
-    offset += 4;
-    out += std::to_string(offset) + "\n";
+  for (const ContactReport& contact : snapshot.contacts) {
+    connectivity.push_back(next_point++);
+    offsets.push_back(++offset);
+    types.push_back(kVtkVertex);
+    beam_index.integers.push_back(contact.beam_a);
+    kind.integers.push_back(kKindContact);
   }
-  for (const Beam& beam : model.beams) {
-    offset += static_cast<long>(beam.nodes.size());
-    out += std::to_string(offset) + "\n";
-  }
-  for (long c = 0; c < contact_total; ++c) out += std::to_string(++offset) + "\n";
-  out += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (long q = 0; q < quad_total; ++q) out += std::to_string(kVtkQuad) + "\n";
-  for (std::size_t b = 0; b < model.beams.size(); ++b) out += std::to_string(kVtkPolyLine) + "\n";
-  for (long c = 0; c < contact_total; ++c) out += std::to_string(kVtkVertex) + "\n";
-  out += "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  document.cell_data = {std::move(beam_index), std::move(kind)};
 
+  const std::string out = serialise_vtu(
+      document,
+      output.vtk_format == VtkFormat::ascii ? VtuEncoding::ascii : VtuEncoding::appended_zlib,
+      kVtuDigits);
   const std::string name = step_file_name(snapshot.substep);
   write_file_atomically(output_dir_ / "vtk" / name, out);
   vtk_files_.push_back({snapshot.time, "vtk/" + name});

@@ -140,6 +140,7 @@ std::string signal_text(int signal) {
 std::optional<double> observed_newton_order(const CsvTable& newton) {
   const int substep_column = newton.column("substep");
   const int error_column = newton.column("l_error");
+  const int iteration_column = newton.column("iteration");
   if (substep_column < 0 || error_column < 0) return std::nullopt;
   std::vector<double> orders;
   std::vector<double> errors;
@@ -158,7 +159,10 @@ std::optional<double> observed_newton_order(const CsvTable& newton) {
     const std::optional<double> substep = newton.number(row, substep_column);
     const std::optional<double> error = newton.number(row, error_column);
     if (!substep || !error) continue;
-    if (current && *current != *substep) finish();
+    // A new attempt starts at iteration 0 (a retried sub-step keeps its number).
+    const std::optional<double> iteration =
+        iteration_column < 0 ? std::nullopt : newton.number(row, iteration_column);
+    if ((current && *current != *substep) || (iteration && *iteration == 0.0)) finish();
     current = substep;
     errors.push_back(*error);
   }
@@ -271,8 +275,22 @@ json make_run_record(const SuiteRun& run, const fs::path& run_dir, const RunProc
     record["contacts"] = nullptr;
   }
 
-  record["newton_order_median"] =
-      number_or_null(observed_newton_order(read_csv_file(run_dir / "newton.csv")));
+  const CsvTable newton = read_csv_file(run_dir / "newton.csv");
+  record["newton_order_median"] = number_or_null(observed_newton_order(newton));
+  // The iterations of the first sub-steps, for the README's Newton logs.
+  record["newton_log"] = json::array();
+  {
+    const int substep = newton.column("substep"), iteration = newton.column("iteration");
+    const int l_error = newton.column("l_error"), d_error = newton.column("d_error");
+    for (std::size_t row = 0; row < newton.rows.size() && substep >= 0 && iteration >= 0; ++row) {
+      const std::optional<double> s = newton.number(row, substep);
+      if (!s || *s > kNewtonLogSubsteps) break;
+      record["newton_log"].push_back({{"substep", *s},
+                                      {"iteration", number_or_null(newton.number(row, iteration))},
+                                      {"l_error", number_or_null(newton.number(row, l_error))},
+                                      {"d_error", number_or_null(newton.number(row, d_error))}});
+    }
+  }
 
   // The crossing cantilevers' closed form with the penalty the formulation used.
   record["analytic_force"] = nullptr;

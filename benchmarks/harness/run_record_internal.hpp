@@ -23,6 +23,9 @@
 namespace bc {
 
 inline constexpr int kRecordVersion = 1;
+/// Sub-steps of newton.csv a run record keeps ("newton_log"), the most a suite's
+/// README can show ([suite] newton_log_substeps ≤ this).
+inline constexpr int kNewtonLogSubsteps = 10;
 
 /// A CSV file with a header line (RFC 4180 quoting); cells as text.
 struct CsvTable {

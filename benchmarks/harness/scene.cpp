@@ -145,10 +145,23 @@ void SceneBuilder::read_scene_table(const TableReader& root) {
 void SceneBuilder::read_solver(const TableReader& root) {
   const toml::table* table = root.table("solver");
   if (table == nullptr) return;
-  const TableReader reader(file, *table, "solver",
-                           {"residual_tolerance", "relative_tolerance", "increment_tolerance",
-                            "max_iterations", "easy_iterations"});
+  const TableReader reader(
+      file, *table, "solver",
+      {"convergence", "paper_tolerance", "residual_tolerance", "relative_tolerance",
+       "increment_tolerance", "max_iterations", "easy_iterations"});
   SolverSettings& solver = scene.model.solver;
+  if (const std::optional<std::string> test = reader.string("convergence")) {
+    if (*test == "strict") {
+      solver.convergence = ConvergenceTest::strict;
+    } else if (*test == "paper") {
+      solver.convergence = ConvergenceTest::paper;
+    } else {
+      reader.fail("convergence", "expected \"strict\" or \"paper\", found \"" + *test + "\"");
+    }
+  }
+  solver.paper_tolerance = reader.number("paper_tolerance").value_or(solver.paper_tolerance);
+  reader.require("paper_tolerance", solver.paper_tolerance > 0.0 && solver.paper_tolerance < 1.0,
+                 "a number in (0, 1)", solver.paper_tolerance);
   solver.residual_tolerance =
       reader.number("residual_tolerance").value_or(solver.residual_tolerance);
   reader.require("residual_tolerance", solver.residual_tolerance > 0.0, "a number > 0",
@@ -676,7 +689,8 @@ void SceneBuilder::read_steps(const TableReader& root) {
 void SceneBuilder::read_contact(const TableReader& root) {
   const toml::table* table = root.table("contact");
   if (table == nullptr) return;
-  std::vector<std::string_view> allowed{"formulation", "penalty", "penalty_rule", "margin"};
+  std::vector<std::string_view> allowed{"formulation", "penalty", "penalty_rule", "margin",
+                                        "screen"};
   for (const FormulationEntry& entry : formulation_registry()) allowed.push_back(entry.name);
   const TableReader reader(file, *table, "contact", allowed);
   ContactSettings& contact = scene.contact;
@@ -701,6 +715,7 @@ void SceneBuilder::read_contact(const TableReader& root) {
   }
   contact.penalty_rule = reader.string("penalty_rule").value_or("");
   contact.margin = reader.number("margin").value_or(contact.margin);
+  contact.screen = reader.boolean("screen", contact.screen);
   for (const FormulationEntry& entry : formulation_registry()) {
     const toml::table* own = reader.table(entry.name);
     if (own == nullptr) continue;
@@ -745,10 +760,24 @@ void SceneBuilder::read_output(const TableReader& root) {
   const toml::table* table = root.table("output");
   if (table == nullptr) return;
   const TableReader reader(file, *table, "output",
-                           {"vtk", "vtk_every", "surface_points_theta", "surface_points_zeta"});
+                           {"vtk", "vtk_format", "vtk_every", "vtk_interval",
+                            "surface_points_theta", "surface_points_zeta"});
   OutputSettings& output = scene.output;
   output.vtk = reader.boolean("vtk", output.vtk);
+  if (const std::optional<std::string> format = reader.string("vtk_format")) {
+    if (*format == "binary") {
+      output.vtk_format = VtkFormat::binary;
+    } else if (*format == "ascii") {
+      output.vtk_format = VtkFormat::ascii;
+    } else {
+      reader.fail("vtk_format", "expected \"binary\" or \"ascii\", found \"" + *format + "\"");
+    }
+  }
   output.vtk_every = reader.bounded_integer("vtk_every", output.vtk_every, 1, 100000000);
+  if (const std::optional<double> interval = reader.number("vtk_interval")) {
+    reader.require("vtk_interval", *interval >= 0.0, "a time interval ≥ 0", *interval);
+    output.vtk_interval = *interval;
+  }
   output.surface_points_theta =
       reader.bounded_integer("surface_points_theta", output.surface_points_theta, 3, 100000);
   output.surface_points_zeta =
@@ -812,6 +841,14 @@ std::string canonical_formulation(const std::string& name) {
 std::vector<TouchedKey> apply_overrides(toml::table& root, const SceneOverrides& overrides,
                                         const std::string& file) {
   std::vector<TouchedKey> touched;
+  if (overrides.convergence) {
+    if (root.get("solver") == nullptr) root.insert("solver", toml::table{});
+    if (toml::table* solver = root.get("solver")->as_table()) {
+      solver->insert_or_assign("convergence", overrides.convergence->test);
+      touched.push_back({"solver.convergence", &overrides.convergence->origin,
+                         in_quotes(overrides.convergence->test)});
+    }
+  }
   if (!overrides.formulation && !overrides.penalty && overrides.settings.empty()) return touched;
   if (root.get("contact") == nullptr) root.insert("contact", toml::table{});
   toml::table* contact = root.get("contact")->as_table();
@@ -901,7 +938,9 @@ Scene parse_scene(const std::string& toml_text, const std::string& file,
     }
     if (cause == nullptr && overrides.formulation && error.file() == file &&
         error.key().starts_with("contact")) {
-      cause = &touched.front();  // the formulation chosen for the scene
+      for (const TouchedKey& key : touched) {
+        if (key.path == "contact.formulation") cause = &key;  // the formulation chosen
+      }
     }
     if (cause == nullptr) throw;
     throw SceneError(cause->origin->file, cause->origin->key,

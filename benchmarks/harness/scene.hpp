@@ -30,9 +30,14 @@ class SceneError : public std::runtime_error {
   std::string file_, key_, message_;
 };
 
+/// VTU encoding: appended raw binary compressed with zlib (default), or ASCII.
+enum class VtkFormat { binary, ascii };
+
 struct OutputSettings {
   bool vtk = true;
-  int vtk_every = 1;              ///< write every k-th converged sub-step
+  VtkFormat vtk_format = VtkFormat::binary;
+  int vtk_every = 1;              ///< write every k-th converged sub-step …
+  double vtk_interval = 0.0;      ///< … at least this much (pseudo-)time after the last file
   int surface_points_theta = 24;  ///< tessellation of the section
   int surface_points_zeta = 4;    ///< per element
 };
@@ -96,8 +101,13 @@ struct SceneOverrides {
   };
   std::optional<Formulation> formulation;
   std::optional<Penalty> penalty;
+  struct Convergence {
+    std::string test;  ///< [solver] convergence: "strict" or "paper" (the reader checks it)
+    OverrideOrigin origin;
+  };
   std::optional<Factor> refine;
   std::optional<Factor> substeps;
+  std::optional<Convergence> convergence;
   std::vector<Setting> settings;
 };
 

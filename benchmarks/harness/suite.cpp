@@ -202,7 +202,7 @@ std::vector<SettingValue> sweep_values(const TableReader& reader, std::string_vi
 
 std::vector<std::string_view> sweep_table_keys() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> keys{"penalty", "refine", "substeps"};
+    std::vector<std::string> keys{"penalty", "refine", "substeps", "convergence"};
     for (const FormulationEntry& entry : formulation_registry()) {
       keys.push_back(entry.name);
       keys.insert(keys.end(), entry.aliases.begin(), entry.aliases.end());
@@ -212,9 +212,9 @@ std::vector<std::string_view> sweep_table_keys() {
   return {names.begin(), names.end()};
 }
 
-/// Reads penalty, refine, substeps and <formulation> tables of `reader` (a [runs.sweep]
-/// table, or a [[reference]] with single values) in the canonical order: penalty,
-/// refine, substeps, then the formulation settings by formulation and key.
+/// Reads penalty, refine, substeps, convergence and <formulation> tables of `reader` (a
+/// [runs.sweep] table, or a [[reference]] with single values) in the canonical order: penalty,
+/// refine, substeps, convergence, then the formulation settings by formulation and key.
 std::vector<SweepKey> read_sweep_keys(const TableReader& reader, bool single) {
   std::vector<SweepKey> keys;
   // One key of `table` (reader or a formulation's sub-table).
@@ -233,6 +233,17 @@ std::vector<SweepKey> read_sweep_keys(const TableReader& reader, bool single) {
   if (reader.has("refine")) read_key(reader, "refine", "refine", "", ValueKind::integer, 1, 1000);
   if (reader.has("substeps")) {
     read_key(reader, "substeps", "substeps", "", ValueKind::integer, 1, 100000);
+  }
+  if (reader.has("convergence")) {
+    read_key(reader, "convergence", "convergence", "", ValueKind::any, 0, 0);
+    for (const SettingValue& value : keys.back().values) {
+      const std::string* test = std::get_if<std::string>(&value.value);
+      if (test == nullptr || (*test != "strict" && *test != "paper")) {
+        reader.fail(
+            "convergence",
+            "expected \"strict\" or \"paper\" (or an array of them), found " + value_text(value));
+      }
+    }
   }
   std::set<std::string> formulations_seen;
   for (const FormulationEntry& entry : formulation_registry()) {
@@ -359,13 +370,15 @@ class SuiteReader {
     fs::path scene_folder = default_scene_folder_;
     std::vector<std::pair<std::string, int>> includes;
     if (const toml::table* table = reader.table("suite")) {
-      const TableReader header(name, *table, "suite",
-                               {"name", "description", "include", "scene_folder", "vtk"});
+      const TableReader header(
+          name, *table, "suite",
+          {"name", "description", "include", "scene_folder", "vtk", "newton_log_substeps"});
       if (top) {
         suite.name = header.string("name").value_or(file.stem().string());
         if (suite.name.empty()) header.fail("name", "expected a non-empty suite name");
         suite.description = header.string("description").value_or("");
         suite.vtk = header.boolean("vtk", false);
+        suite.newton_log_substeps = header.bounded_integer("newton_log_substeps", 0, 0, 10);
       }
       if (const std::optional<std::string> folder = header.string("scene_folder")) {
         scene_folder =
@@ -689,6 +702,10 @@ class Expander {
         run.arguments.insert(
             run.arguments.end(),
             {key->key == "refine" ? "--refine" : "--substeps-factor", std::to_string(factor)});
+      } else if (key->key == "convergence") {
+        const std::string test = std::get<std::string>(value->value);
+        run.overrides.convergence = SceneOverrides::Convergence{test, origin};
+        run.arguments.insert(run.arguments.end(), {"--convergence", test});
       } else {
         run.overrides.settings.push_back({key->formulation, key->setting, *value, origin});
         run.arguments.insert(run.arguments.end(),

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -239,6 +240,47 @@ const Cell& SuiteTable::at(std::size_t row, std::string_view column) const {
   return rows[row][static_cast<std::size_t>(found - columns.begin())];
 }
 
+/// Why a run's result says little, from its own counters: it did not converge (and
+/// why), or it converged without ever finding the contact its reference run found
+/// (how its local problems ended, and the equivalent radius it used for a section
+/// that is not a circle). Empty when neither applies.
+std::string run_remark(const json& record, const json* reference) {
+  const json& summary = object_at(record, "summary");
+  if (text_at(record, "status") != "converged") {
+    std::string failure = text_at(record, "failure");
+    if (failure.empty()) failure = text_at(summary, "failure");
+    if (failure.size() > 160) failure = failure.substr(0, 157) + "...";
+    return "did not converge" + (failure.empty() ? std::string() : ": " + failure);
+  }
+  if (reference == nullptr || text_at(record, "formulation") == "none") return "";
+  const std::optional<double> active = number_at(object_at(record, "contacts"), "active_max");
+  const std::optional<double> reference_active =
+      number_at(object_at(*reference, "contacts"), "active_max");
+  if (!active || *active > 0.0 || !reference_active || *reference_active <= 0.0) return "";
+  std::vector<std::pair<double, std::string>> outcomes;
+  const json& counts = object_at(summary, "local_status_counts");
+  if (counts.is_object()) {
+    for (const auto& [status, count] : counts.items()) {
+      if (count.is_number() && count.get<double>() > 0.0) {
+        outcomes.emplace_back(count.get<double>(), status);
+      }
+    }
+  }
+  std::sort(outcomes.begin(), outcomes.end(), std::greater<>());
+  std::string text = "no contact found (the reference has " +
+                     std::to_string(static_cast<long long>(*reference_active)) + ")";
+  if (!outcomes.empty()) {
+    text += "; its local problems ended";
+    for (std::size_t k = 0; k < outcomes.size() && k < 3; ++k) {
+      text += (k == 0 ? " " : ", ") + std::to_string(static_cast<long long>(outcomes[k].first)) +
+              " " + outcomes[k].second;
+    }
+  }
+  const std::string radius = text_at(object_at(summary, "contact_settings"), "equivalent_radius");
+  if (!radius.empty()) text += "; circular-section method with equivalent_radius = " + radius;
+  return text;
+}
+
 SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& records_dir) {
   // Dynamic columns: formulation settings swept, local statuses, timings.*, pairs_*.
   std::vector<std::string> setting_columns;
@@ -295,10 +337,11 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     columns.push_back(column);
   }
   for (const std::string& status : status_columns) columns.push_back("local." + status);
-  for (const char* column : {"max_penetration", "active_contacts_max", "active_contacts_mean",
-                             "contact_force_end", "reference", "error", "error_kind", "force_error",
-                             "displacement_error", "reaction_error", "penetration_difference",
-                             "analytic_force", "scene_reference_error", "scene_reference_passed"}) {
+  for (const char* column :
+       {"max_penetration", "active_contacts_max", "active_contacts_mean", "contact_force_end",
+        "reference", "error", "error_kind", "force_error", "displacement_error", "reaction_error",
+        "penetration_difference", "analytic_force", "scene_reference_error",
+        "scene_reference_passed", "remark"}) {
     columns.push_back(column);
   }
   for (const std::string& key : pair_keys) columns.push_back(key);
@@ -446,6 +489,11 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
       cell["error_kind"] = std::string("scene");
     }
     cell["error"] = number_cell(primary);
+    {
+      const auto found = by_name.find(text_at(compared, "run"));
+      cell["remark"] = text_cell(
+          run_remark(record, kind == "run" && found != by_name.end() ? found->second : nullptr));
+    }
 
     for (const std::string& key : pair_keys) cell[key] = number_cell(number_at(summary, key));
     cell["wall_time_s"] = number_cell(number_at(summary, "wall_time_s"));
@@ -704,6 +752,100 @@ void write_suite_readme(const fs::path& file, const SuiteTable& table,
                      scientific(table.at(r, "max_penetration")),
                      human(table.at(r, "active_contacts_max")) + " / " +
                          human(table.at(r, "active_contacts_mean"), 3)});
+  }
+
+  // One row per scene and formulation (non-reference runs), when a suite compares
+  // formulations: what the issue of the comparison asks to read at a glance.
+  std::set<std::string> formulations;
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    if (text_of(table.at(r, "role")) != "reference") {
+      formulations.insert(text_of(table.at(r, "formulation")));
+    }
+  }
+  if (formulations.size() > 1) {
+    std::vector<std::size_t> order;
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+      if (text_of(table.at(r, "role")) != "reference") order.push_back(r);
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return text_of(table.at(a, "scene_name")) < text_of(table.at(b, "scene_name"));
+    });
+    out << "\n## Formulations compared\n\n"
+        << "Per scene, every formulation that ran it: converged, Newton iterations, bisections, "
+        << "max penetration [m], the headline error against the scene's reference (kind as in "
+        << "the next table), solve time [s], and a remark where the result says little: the run "
+        << "did not converge (its reason), or it converged without finding the contact its "
+        << "reference found (how its local problems ended, from its status counters).\n\n"
+        << header_row({"scene", "formulation", "converged", "Newton", "bisections",
+                       "max penetration [m]", "error", "kind", "solve [s]", "remark"});
+    for (const std::size_t r : order) {
+      std::string formulation = text_of(table.at(r, "formulation"));
+      const std::string sweep = sweep_text(records[r]);
+      if (!sweep.empty()) formulation += " / " + sweep;
+      const std::string status = text_of(table.at(r, "status"));
+      const std::string remark = text_of(table.at(r, "remark"));
+      out << join_row({text_of(table.at(r, "scene_name")), formulation,
+                       status == "converged" ? "yes" : "**no**",
+                       human(table.at(r, "newton_iterations")), human(table.at(r, "bisections")),
+                       scientific(table.at(r, "max_penetration")), scientific(table.at(r, "error")),
+                       human(table.at(r, "error_kind")), human(table.at(r, "solve_time_s"), 3),
+                       remark.empty() ? "–" : remark});
+    }
+  }
+
+  // Newton logs of the first sub-steps: per scene, its first run and the runs with
+  // the paper's convergence test, side by side (the form of the paper's appendix).
+  if (provenance.newton_log_substeps > 0) {
+    std::map<std::string, std::vector<std::size_t>> by_scene;
+    std::vector<std::string> scene_order;
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+      if (text_of(table.at(r, "role")) == "reference") continue;
+      const json& log = object_at(records[r], "newton_log");
+      if (!log.is_array() || log.empty()) continue;
+      const std::string scene = text_of(table.at(r, "scene_name"));
+      std::vector<std::size_t>& runs = by_scene[scene];
+      if (runs.empty()) scene_order.push_back(scene);
+      const bool paper_test = text_at(object_at(records[r], "sweep"), "convergence") == "paper";
+      if (runs.empty() || paper_test) runs.push_back(r);
+    }
+    if (!scene_order.empty()) {
+      out << "\n## Newton logs\n\n"
+          << "The first " << provenance.newton_log_substeps << " sub-steps of each scene's "
+          << "first run and of its runs with the paper's convergence test, in the form of the "
+          << "paper's convergence appendix (`newton.csv`): the L-error (max-norm of the free "
+          << "residual [N, N m]) before each linear solve, from iteration 0 (the prescribed "
+          << "increment of the sub-step imposed, nothing solved yet), and the D-error (max-norm "
+          << "of the increment [m, rad]) of the solve that produced the iterate. A sub-step "
+          << "that converged after k solves has rows 0 to k.\n";
+    }
+    for (const std::string& scene : scene_order) {
+      const std::vector<std::size_t>& runs = by_scene[scene];
+      std::vector<std::string> header{"sub-step", "iteration"};
+      std::map<std::pair<int, int>, std::vector<std::string>> rows;
+      for (std::size_t c = 0; c < runs.size(); ++c) {
+        std::string name = text_of(table.at(runs[c], "formulation"));
+        const std::string sweep = sweep_text(records[runs[c]]);
+        if (!sweep.empty()) name += " / " + sweep;
+        header.push_back(name + ": L-error");
+        header.push_back("D-error");
+        for (const json& entry : object_at(records[runs[c]], "newton_log")) {
+          const std::optional<double> substep = number_at(entry, "substep");
+          const std::optional<double> iteration = number_at(entry, "iteration");
+          if (!substep || !iteration || *substep > provenance.newton_log_substeps) continue;
+          std::vector<std::string>& row =
+              rows[{static_cast<int>(*substep), static_cast<int>(*iteration)}];
+          row.resize(2 * runs.size(), "");
+          row[2 * c] = scientific(number_cell(number_at(entry, "l_error")));
+          row[2 * c + 1] = scientific(number_cell(number_at(entry, "d_error")));
+        }
+      }
+      out << "\n### " << scene << "\n\n" << header_row(header);
+      for (const auto& [key, values] : rows) {
+        std::vector<std::string> cells{std::to_string(key.first), std::to_string(key.second)};
+        for (const std::string& value : values) cells.push_back(value.empty() ? "" : value);
+        out << join_row(cells);
+      }
+    }
   }
 
   // Errors against references.

@@ -40,6 +40,7 @@ struct SuiteProvenance {
   std::string provenance;         ///< machine and build (bc::provenance_line())
   std::string plot_command;       ///< how the figures were made (empty: none)
   std::string no_figures_reason;  ///< why there are none, when there are none
+  int newton_log_substeps = 0;    ///< [suite] newton_log_substeps: the README's Newton logs
 };
 
 /// A figure written by the plot script (its figures.json).

@@ -50,6 +50,7 @@ class AllAngleContact final : public ElementPairContact {
                      PairEvaluation& out) override;
   std::optional<ContactPointHistory> transfer_history(const ContactPointHistory& exit, int side_a,
                                                       int side_b, bool swapped) const override;
+  double activation_gap() const override { return line_.activation_gap(); }
 
  private:
   template <int NA, int NB>

@@ -63,6 +63,10 @@ class LineToLineIntegrator {
                 int first_point, PairEvaluation& out) const;
   /// Points a pair can have: 3 parts × segments × gauss_points.
   int point_capacity() const { return 3 * settings_.segments * settings_.gauss_points; }
+  /// The largest gap at which the law acts: g₀ of the quadratic law, else 0.
+  double activation_gap() const {
+    return law_.law == LinePenaltyLaw::quadratic ? law_.regularization_gap : 0.0;
+  }
 
  private:
   template <int NS, int NM>
@@ -87,6 +91,7 @@ class LineToLineContact final : public ElementPairContact {
   void evaluate_pair(const Model& model, const ModelState& state, const CandidatePair& pair,
                      const std::vector<ContactPointHistory>& previous, bool with_tangent,
                      PairEvaluation& out) override;
+  double activation_gap() const override { return integrator_.activation_gap(); }
 
  private:
   LineToLineIntegrator integrator_;

@@ -39,6 +39,8 @@ struct Observed {
   double peak_reaction = 0.0;
   double peak_reaction_moment = 0.0;
   double max_penetration = 0.0;
+  long pairs_screened = 0;
+  long pairs_evaluated = 0;
 };
 
 int monitor_node(const Scene& scene, const std::string& name) {
@@ -49,8 +51,11 @@ int monitor_node(const Scene& scene, const std::string& name) {
   return 0;
 }
 
-Observed run_case(const PinnedCase& pinned) {
-  const Scene scene = read_scene(scene_path(std::string("paper/") + pinned.scene + ".toml"));
+Observed run_case(const PinnedCase& pinned, bool screen = true,
+                  ConvergenceTest test = ConvergenceTest::strict) {
+  Scene scene = read_scene(scene_path(std::string("paper/") + pinned.scene + ".toml"));
+  scene.contact.screen = screen;
+  scene.model.solver.convergence = test;
   const int displaced = monitor_node(scene, pinned.displaced_monitor);
   const int reacting = monitor_node(scene, pinned.reaction_monitor);
   const auto contact = make_contact_formulation(scene.model, scene.contact);
@@ -67,6 +72,8 @@ Observed run_case(const PinnedCase& pinned) {
   ModelState state = initial_state(scene.model);
   observed.solve = solve_static(scene.model, state, contact.get(), observer);
   observed.max_penetration = contact->statistics().max_penetration;
+  observed.pairs_screened = contact->statistics().pairs_screened;
+  observed.pairs_evaluated = contact->statistics().pairs_evaluated;
   return observed;
 }
 
@@ -96,21 +103,57 @@ TEST_P(PaperRegressionTest, NewtonCountsAndResultsAreUnchanged) {
 }
 
 // Values recorded from the MS-MS implementation of commit 6868108 (Release, GCC 12.2).
-INSTANTIATE_TEST_SUITE_P(
-    PaperCases, PaperRegressionTest,
-    ::testing::Values(PinnedCase{"cantilever_case1", 60, 242, 0, "C", 1.52262422447, "B",
-                                 10021543.2017, 9446180.79513, 0.0100215432017},
-                      PinnedCase{"cantilever_case2", 401, 1466, 0, "C", 0.0516722708777, "B",
-                                 240328.944395, 599979.424492, 0.000240328944395},
-                      PinnedCase{"cantilever_case3", 245, 1817, 35, "C", 1.5, "B", 21568921.1704,
-                                 22818163.3391, 0.0215689211704},
-                      PinnedCase{"cantilever_case4", 220, 880, 0, "C", 0.254957872604, "B",
-                                 762069.21218, 1074043.81909, 0.000762069212179},
-                      PinnedCase{"fibres_twisting", 102, 418, 0, "C", 0.0, "C", 579.676538563,
-                                 198.568881534, 0.00335788919428}),
-    [](const ::testing::TestParamInfo<PinnedCase>& case_info) {
-      return std::string(case_info.param.scene);
-    });
+const PinnedCase kPinned[] = {PinnedCase{"cantilever_case1", 60, 242, 0, "C", 1.52262422447, "B",
+                                         10021543.2017, 9446180.79513, 0.0100215432017},
+                              PinnedCase{"cantilever_case2", 401, 1466, 0, "C", 0.0516722708777,
+                                         "B", 240328.944395, 599979.424492, 0.000240328944395},
+                              PinnedCase{"cantilever_case3", 245, 1817, 35, "C", 1.5, "B",
+                                         21568921.1704, 22818163.3391, 0.0215689211704},
+                              PinnedCase{"cantilever_case4", 220, 880, 0, "C", 0.254957872604, "B",
+                                         762069.21218, 1074043.81909, 0.000762069212179},
+                              PinnedCase{"fibres_twisting", 102, 418, 0, "C", 0.0, "C",
+                                         579.676538563, 198.568881534, 0.00335788919428}};
+
+INSTANTIATE_TEST_SUITE_P(PaperCases, PaperRegressionTest, ::testing::ValuesIn(kPinned),
+                         [](const ::testing::TestParamInfo<PinnedCase>& case_info) {
+                           return std::string(case_info.param.scene);
+                         });
+
+// The capsule screen (docs/formulation.md (6.4a)) only skips pairs that cannot act:
+// with it off, the same pins hold exactly, and on the fibres (inclined elements
+// whose boxes overlap) it skips pairs.
+TEST(PaperScreen, ResultsAreTheSameWithoutTheCapsuleScreen) {
+  for (const PinnedCase& pinned : {kPinned[0], kPinned[4]}) {
+    SCOPED_TRACE(pinned.scene);
+    const Observed on = run_case(pinned, true);
+    const Observed off = run_case(pinned, false);
+    ASSERT_TRUE(off.solve.converged) << off.solve.failure;
+    EXPECT_EQ(off.solve.newton_iterations, pinned.newton_iterations);
+    EXPECT_EQ(off.solve.substeps, pinned.substeps);
+    EXPECT_EQ(off.pairs_screened, 0);
+    EXPECT_NEAR(off.peak_reaction, on.peak_reaction, 1e-9 * on.peak_reaction);
+    EXPECT_NEAR(off.max_penetration, on.max_penetration, 1e-9 * on.max_penetration);
+    EXPECT_EQ(off.pairs_evaluated, on.pairs_evaluated + on.pairs_screened);
+  }
+  EXPECT_GT(run_case(kPinned[4], true).pairs_screened, 0);
+}
+
+// convergence = "paper" (docs/formulation.md (2.25a)): no more Newton iterations than
+// the paper's own code needed on the same input (case 1: 215, fibres: 361), with
+// results within 1e-3 of the strict test's.
+TEST(PaperConvergence, NeedsNoMoreIterationsThanThePapersCode) {
+  const std::pair<PinnedCase, int> cases[] = {{kPinned[0], 215}, {kPinned[4], 361}};
+  for (const auto& [pinned, papers_code] : cases) {
+    SCOPED_TRACE(pinned.scene);
+    const Observed paper = run_case(pinned, true, ConvergenceTest::paper);
+    ASSERT_TRUE(paper.solve.converged) << paper.solve.failure;
+    EXPECT_LE(paper.solve.newton_iterations, papers_code);
+    EXPECT_EQ(paper.solve.substeps, pinned.substeps);
+    EXPECT_NEAR(paper.peak_reaction, pinned.peak_reaction, 1e-3 * pinned.peak_reaction);
+    EXPECT_NEAR(paper.max_penetration, pinned.max_penetration, 1e-3 * pinned.max_penetration);
+    RecordProperty(std::string(pinned.scene) + "_paper_iterations", paper.solve.newton_iterations);
+  }
+}
 
 }  // namespace
 }  // namespace bc

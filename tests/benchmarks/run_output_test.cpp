@@ -8,6 +8,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -68,6 +69,7 @@ Scene make_scene(int vtk_every = 2) {
 
   scene.output.vtk = true;
   scene.output.vtk_every = vtk_every;
+  scene.output.vtk_format = VtkFormat::ascii;  // the tests below read the text
   scene.output.surface_points_theta = kPointsTheta;
   scene.output.surface_points_zeta = kPointsZeta;
   return scene;
@@ -617,6 +619,27 @@ TEST(RunRecorder, VtuFollowsTranslationAndRotationOfTheNodes) {
         << j << ": " << point_at(xyz, index).transpose();
     const Vec3 reference = Vec3(1.0, zeta, 0.5 + kSemiAxisA);
     EXPECT_TRUE(point_at(displacement, index).isApprox(expected - reference, 1e-9)) << j;
+  }
+}
+
+TEST(RunRecorder, VtkIntervalThinsSmallSubstepsAndKeepsTheLast) {
+  Scene scene = make_scene(1);
+  scene.output.vtk_interval = 0.25;
+  const Model& model = scene.model;
+  const fs::path dir = fresh_directory("vtk_interval");
+  RunRecorder recorder(scene, dir, "none");
+  const ModelState state = initial_state(model);
+  const std::vector<NodeReaction> reactions(model.nodes.size());
+  // Sub-steps of 0.1: written at t = 0 (reference), 0.3, 0.6, 0.9 and the last, 1.0.
+  for (int s = 1; s <= 10; ++s) {
+    recorder.record_substep({s, 0.1 * s, 1, true, 0}, state, reactions, {});
+  }
+  recorder.finish(converged_result(10, 1.0), nullptr, 0.1);
+  for (int s = 0; s <= 10; ++s) {
+    char name[32];
+    std::snprintf(name, sizeof name, "step_%05d.vtu", s);
+    const bool expected = s == 0 || s == 3 || s == 6 || s == 9 || s == 10;
+    EXPECT_EQ(fs::exists(dir / "vtk" / name), expected) << name;
   }
 }
 
