@@ -340,11 +340,9 @@ void RunRecorder::record_substep(const SubstepRecord& record, const ModelState& 
   Snapshot snapshot{record.substep, record.time, committed_state.position_converged,
                     committed_state.rotation_converged, std::move(finite_contacts)};
   const OutputSettings& output = scene_.output;
-  const bool interval_elapsed =
-      vtk_files_.empty() ||
-      record.time >= vtk_files_.back().time + output.vtk_interval * (1.0 - 1e-9);
+  const bool interval_elapsed = record.time >= last_vtu_time_ + output.vtk_interval * (1.0 - 1e-9);
   if (record.substep % output.vtk_every == 0 && interval_elapsed) {
-    write_vtu(snapshot);
+    output_vtu(std::move(snapshot));
     pending_last_.reset();
   } else {
     pending_last_ = std::move(snapshot);
@@ -356,9 +354,15 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   if (finished_) throw std::logic_error("RunRecorder::finish called twice");
   finished_ = true;
   if (pending_last_) {
-    write_vtu(*pending_last_);
+    output_vtu(std::move(*pending_last_));
     pending_last_.reset();
   }
+  {
+    const OutputTimer timer{output_time_s_, std::chrono::steady_clock::now()};
+    stop_background(true);
+  }
+  nonfinite_dropped_ += vtu_nonfinite_;
+  vtu_nonfinite_ = 0;
 
   if (!snapshot_times_.empty()) {
     write_file_atomically(output_dir_ / "snapshots" / "index.csv",
@@ -558,7 +562,7 @@ bool RunRecorder::write_vtu(const Snapshot& snapshot) {
   for (const Vec3& p : snapshot.positions) nonfinite += count_nonfinite(p);
   for (const Mat3& q : snapshot.rotations) nonfinite += count_nonfinite(q);
   if (nonfinite > 0) {
-    nonfinite_dropped_ += nonfinite;
+    vtu_nonfinite_ += nonfinite;
     return false;
   }
 
@@ -579,6 +583,12 @@ bool RunRecorder::write_vtu(const Snapshot& snapshot) {
   VtuDocument document;
   document.point_count = point_total;
   document.cell_count = cell_total;
+  // 32-bit indices whenever they fit (a quarter less to write and compress).
+  const long index_total = quad_total * 4 + centerline_point_total + contact_total;
+  if (index_total < (1L << 31) && point_total < (1L << 31)) {
+    document.connectivity.type = VtuType::int32;
+    document.offsets.type = VtuType::int32;
+  }
 
   VtuArray displacement{"displacement", VtuType::float64, 3, {}, {}};
   VtuArray contact_force{"contact_force", VtuType::float64, 3, {}, {}};
@@ -663,6 +673,71 @@ bool RunRecorder::write_vtu(const Snapshot& snapshot) {
   vtk_files_.push_back({snapshot.time, "vtk/" + name});
   write_pvd();
   return true;
+}
+
+RunRecorder::~RunRecorder() { stop_background(false); }
+
+void RunRecorder::write_vtu_in_background() {
+  if (vtu_writer_.joinable() || finished_ || !scene_.output.vtk) return;
+  vtu_writer_ = std::thread([this] { background_loop(); });
+}
+
+void RunRecorder::output_vtu(Snapshot snapshot) {
+  last_vtu_time_ = snapshot.time;
+  if (!vtu_writer_.joinable()) {
+    write_vtu(snapshot);
+    return;
+  }
+  std::unique_lock<std::mutex> lock(vtu_mutex_);
+  vtu_changed_.wait(lock, [this] { return vtu_queue_.size() < kQueuedVtuFiles || vtu_error_; });
+  if (vtu_error_) {
+    const std::exception_ptr error = vtu_error_;
+    lock.unlock();
+    stop_background(false);
+    std::rethrow_exception(error);
+  }
+  vtu_queue_.push_back(std::move(snapshot));
+  vtu_changed_.notify_all();
+}
+
+void RunRecorder::background_loop() {
+  for (;;) {
+    Snapshot snapshot;
+    {
+      std::unique_lock<std::mutex> lock(vtu_mutex_);
+      vtu_changed_.wait(lock, [this] { return vtu_stop_ || !vtu_queue_.empty(); });
+      if (vtu_queue_.empty()) return;  // stopped and drained
+      snapshot = std::move(vtu_queue_.front());
+    }
+    try {
+      write_vtu(snapshot);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(vtu_mutex_);
+      vtu_error_ = std::current_exception();
+      vtu_queue_.clear();
+      vtu_changed_.notify_all();
+      return;
+    }
+    std::lock_guard<std::mutex> lock(vtu_mutex_);
+    vtu_queue_.pop_front();
+    vtu_changed_.notify_all();
+  }
+}
+
+void RunRecorder::stop_background(bool rethrow) {
+  if (vtu_writer_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(vtu_mutex_);
+      vtu_stop_ = true;
+    }
+    vtu_changed_.notify_all();
+    vtu_writer_.join();
+  }
+  if (rethrow && vtu_error_) {
+    const std::exception_ptr error = vtu_error_;
+    vtu_error_ = nullptr;
+    std::rethrow_exception(error);
+  }
 }
 
 void RunRecorder::write_pvd() const {

@@ -56,9 +56,14 @@
 // results.pvd are written as the sub-steps come.
 #pragma once
 
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <filesystem>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "beams/model.hpp"
@@ -82,6 +87,17 @@ class RunRecorder {
   /// is on. Throws std::invalid_argument on scene.output.vtk_every < 1,
   /// surface_points_zeta < 1 or surface_points_theta < 3.
   RunRecorder(const Scene& scene, std::filesystem::path output_dir, std::string formulation);
+  ~RunRecorder();
+  RunRecorder(const RunRecorder&) = delete;
+  RunRecorder& operator=(const RunRecorder&) = delete;
+
+  /// Write the VTU files of later sub-steps on a background thread (tessellation,
+  /// compression and writing overlap the solve; at most kQueuedVtuFiles wait), so
+  /// output costs the solve only what it cannot overlap. finish() waits for them; an
+  /// error of the writer is thrown by the next call. Off by default (files then
+  /// exist when record_substep returns).
+  void write_vtu_in_background();
+  static constexpr std::size_t kQueuedVtuFiles = 4;
 
   /// One Newton iteration (any attempt, converged or not).
   void record_iteration(const NewtonRecord& record);
@@ -107,8 +123,11 @@ class RunRecorder {
   }
 
   const std::filesystem::path& output_dir() const { return output_dir_; }
-  /// Non-finite values dropped so far (see the file comment).
-  long nonfinite_values_dropped() const { return nonfinite_dropped_; }
+  /// Non-finite values dropped so far (see the file comment); with the background
+  /// writer, those of its VTU files are counted from finish() on.
+  long nonfinite_values_dropped() const {
+    return nonfinite_dropped_ + (vtu_writer_.joinable() ? 0 : vtu_nonfinite_);
+  }
 
  private:
   /// Geometry of one written (or pending) sub-step.
@@ -132,6 +151,10 @@ class RunRecorder {
   /// else 0). Cell data: "beam" (index; beam_a for contacts), "kind" (0 surface,
   /// 1 centerline, 2 contact). Returns false (and counts) when the geometry is non-finite.
   bool write_vtu(const Snapshot& snapshot);
+  /// write_vtu now, or queued for the background writer.
+  void output_vtu(Snapshot snapshot);
+  void background_loop();
+  void stop_background(bool rethrow);
   void write_pvd() const;
   /// snapshots/snapshot_<k>.csv for the k-th requested time; false if non-finite.
   bool write_snapshot(const Snapshot& snapshot, std::size_t index);
@@ -158,6 +181,17 @@ class RunRecorder {
   std::vector<double> snapshot_times_;
   std::size_t next_snapshot_ = 0;
   std::vector<std::string> snapshot_rows_;  ///< rows of snapshots/index.csv
+
+  // Background VTU writer: while it runs, only it touches vtk_files_, the pvd and
+  // vtu_nonfinite_; the queue and the flags are guarded by the mutex.
+  std::thread vtu_writer_;
+  std::mutex vtu_mutex_;
+  std::condition_variable vtu_changed_;
+  std::deque<Snapshot> vtu_queue_;
+  bool vtu_stop_ = false;
+  std::exception_ptr vtu_error_;
+  long vtu_nonfinite_ = 0;      ///< non-finite values the VTU writer dropped
+  double last_vtu_time_ = 0.0;  ///< time of the last file written or queued
 };
 
 }  // namespace bc

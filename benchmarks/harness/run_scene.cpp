@@ -83,6 +83,7 @@ RunOutcome run_scene(Scene scene, const RunOptions& options) {
   outcome.output_dir = options.output_dir;
 
   RunRecorder recorder(scene, options.output_dir, scene.contact.formulation);
+  recorder.write_vtu_in_background();
   if (contact) recorder.set_contact_settings(contact->settings_used());
   if (!options.snapshot_times.empty()) recorder.set_snapshot_times(options.snapshot_times);
   ProgressLine progress(scene.name, options.progress);

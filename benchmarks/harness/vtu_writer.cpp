@@ -54,35 +54,52 @@ std::string raw_bytes(const VtuArray& array) {
   return bytes;
 }
 
-/// Header and zlib blocks of one array (see the file comment of vtu_writer.hpp).
-std::string compressed_block(const std::string& raw) {
-  const std::size_t block_count = (raw.size() + kBlockBytes - 1) / kBlockBytes;
-  const std::size_t last_block =
-      raw.size() - (block_count == 0 ? 0 : (block_count - 1) * kBlockBytes);
-  std::vector<std::uint64_t> compressed_sizes;
-  std::string blocks;
-  std::vector<Bytef> buffer(compressBound(kBlockBytes));
-  for (std::size_t b = 0; b < block_count; ++b) {
-    const std::size_t begin = b * kBlockBytes;
-    const std::size_t length = std::min(kBlockBytes, raw.size() - begin);
-    uLongf written = static_cast<uLongf>(buffer.size());
-    const int status =
-        compress2(buffer.data(), &written, reinterpret_cast<const Bytef*>(raw.data() + begin),
-                  static_cast<uLong>(length), Z_BEST_SPEED);
-    if (status != Z_OK) {
-      throw std::runtime_error("zlib compress2 failed with status " + std::to_string(status));
+/// One deflate state for all blocks of a file: initialising zlib allocates and
+/// clears about 300 KB, which per block cost more than compressing it.
+class BlockCompressor {
+ public:
+  BlockCompressor() {
+    if (deflateInit(&stream_, Z_BEST_SPEED) != Z_OK) {
+      throw std::runtime_error("zlib deflateInit failed");
     }
-    compressed_sizes.push_back(written);
-    blocks.append(reinterpret_cast<const char*>(buffer.data()), written);
+    buffer_.resize(deflateBound(&stream_, kBlockBytes));
   }
-  std::string out;
-  append_raw(out, static_cast<std::uint64_t>(block_count));
-  append_raw(out, static_cast<std::uint64_t>(kBlockBytes));
-  append_raw(out, static_cast<std::uint64_t>(last_block));
-  for (std::uint64_t size : compressed_sizes) append_raw(out, size);
-  out += blocks;
-  return out;
-}
+  ~BlockCompressor() { deflateEnd(&stream_); }
+  BlockCompressor(const BlockCompressor&) = delete;
+  BlockCompressor& operator=(const BlockCompressor&) = delete;
+
+  /// Header and zlib blocks of one array (see the file comment of vtu_writer.hpp).
+  void append(const std::string& raw, std::string& out) {
+    const std::size_t block_count = (raw.size() + kBlockBytes - 1) / kBlockBytes;
+    const std::size_t last_block =
+        raw.size() - (block_count == 0 ? 0 : (block_count - 1) * kBlockBytes);
+    const std::size_t header_at = out.size();
+    append_raw(out, static_cast<std::uint64_t>(block_count));
+    append_raw(out, static_cast<std::uint64_t>(kBlockBytes));
+    append_raw(out, static_cast<std::uint64_t>(last_block));
+    out.append(8 * block_count, '\0');  // compressed sizes, filled below
+    for (std::size_t b = 0; b < block_count; ++b) {
+      const std::size_t begin = b * kBlockBytes;
+      const std::size_t length = std::min(kBlockBytes, raw.size() - begin);
+      if (deflateReset(&stream_) != Z_OK) throw std::runtime_error("zlib deflateReset failed");
+      stream_.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(raw.data() + begin));
+      stream_.avail_in = static_cast<uInt>(length);
+      stream_.next_out = buffer_.data();
+      stream_.avail_out = static_cast<uInt>(buffer_.size());
+      const int status = deflate(&stream_, Z_FINISH);
+      if (status != Z_STREAM_END) {
+        throw std::runtime_error("zlib deflate failed with status " + std::to_string(status));
+      }
+      const std::uint64_t written = buffer_.size() - stream_.avail_out;
+      std::memcpy(out.data() + header_at + 24 + 8 * b, &written, 8);
+      out.append(reinterpret_cast<const char*>(buffer_.data()), written);
+    }
+  }
+
+ private:
+  z_stream stream_{};
+  std::vector<Bytef> buffer_;
+};
 
 void append_number(std::string& out, double value, int digits) {
   char buffer[40];
@@ -122,7 +139,7 @@ class Serialiser {
       return;
     }
     out += " format=\"appended\" offset=\"" + std::to_string(appended_.size()) + "\"/>\n";
-    appended_ += compressed_block(raw_bytes(array));
+    compressor_.append(raw_bytes(array), appended_);
   }
 
   const std::string& appended() const { return appended_; }
@@ -131,6 +148,7 @@ class Serialiser {
   VtuEncoding encoding_;
   int digits_;
   std::string appended_;
+  BlockCompressor compressor_;
 };
 
 void check_size(const VtuArray& array, long count, const char* what) {
