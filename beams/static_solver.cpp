@@ -394,7 +394,11 @@ class Solver {
       step_alpha = std::max(
           step_alpha, last_delta_.segment(kDofsPerNode * node + 3, 3).lpNorm<Eigen::Infinity>());
     }
-    return step_u <= kappa * displacement && step_alpha <= kappa * rotation;
+    // An increment at round-off level passes even where the total is zero (a field
+    // that does not move, such as the rotations of a pure translation).
+    const double noise = 64.0 * std::numeric_limits<double>::epsilon();
+    return step_u <= std::max(kappa * displacement, noise * size_) &&
+           step_alpha <= std::max(kappa * rotation, noise);
   }
 
   bool rotations_within_step_limit() const {

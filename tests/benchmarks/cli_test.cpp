@@ -386,9 +386,11 @@ TEST(CliTest, RunThatCannotConvergeExitsWithOneAndKeepsFiniteConvergedOutputs) {
                 bc::is_decimal(fields[2]) && fields[3] == "1" && fields[4] == "0")
         << steps[row];
   }
-  // The Newton log holds the failed attempt too (sub-step 3), the monitors only t ≤ 1.
+  // The Newton log holds the failed attempt too (sub-step 3), the monitors only t ≤ 1;
+  // every attempt (two converged, one failed) has its iteration 0 row.
   const std::vector<std::string> newton = lines_of(read_text(out / "newton.csv"));
-  ASSERT_EQ(newton.size(), 1u + summary.at("newton_iterations").get<std::size_t>());
+  ASSERT_EQ(newton.size(), 1u + 3u + summary.at("newton_iterations").get<std::size_t>());
+  EXPECT_TRUE(newton[1].starts_with("1,0.5,0,")) << newton[1];
   EXPECT_TRUE(newton.back().starts_with("3,2,6,")) << newton.back();
   const std::vector<std::string> monitors = lines_of(read_text(out / "monitors.csv"));
   ASSERT_EQ(monitors.size(), 4u);
@@ -434,7 +436,12 @@ TEST(CliTest, GoodRunWritesEveryOutputWithItsHeader) {
   const std::vector<std::string> newton = lines_of(read_text(out / "newton.csv"));
   ASSERT_FALSE(newton.empty());
   EXPECT_EQ(newton[0], "substep,time,iteration,l_error,d_error");
-  EXPECT_EQ(newton.size(), 1u + summary.at("newton_iterations").get<std::size_t>());
+  // One row per linear solve and one per attempt for iteration 0 (blank D-error).
+  const std::size_t attempts =
+      summary.at("substeps").get<std::size_t>() + summary.at("bisections").get<std::size_t>();
+  EXPECT_EQ(newton.size(), 1u + attempts + summary.at("newton_iterations").get<std::size_t>());
+  ASSERT_GE(newton.size(), 2u);
+  EXPECT_TRUE(newton[1].ends_with(",")) << "iteration 0 has no D-error: " << newton[1];
   const std::vector<std::string> steps = lines_of(read_text(out / "steps.csv"));
   ASSERT_EQ(steps.size(), 2u);
   EXPECT_EQ(steps[0], "substep,time,iterations,converged,bisections");

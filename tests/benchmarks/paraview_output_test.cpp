@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "benchmarks/harness/process.hpp"
 #include "benchmarks/harness/run_scene.hpp"
 #include "benchmarks/harness/scene.hpp"
@@ -33,7 +35,9 @@ fs::path run_crossing(const std::string& name, VtkFormat format) {
   scene.output.vtk = true;
   scene.output.vtk_format = format;
   RunOptions options;
-  options.output_dir = fs::path(::testing::TempDir()) / ("paraview_output_" + name);
+  // One folder per process: ctest runs the tests of this file in parallel processes.
+  options.output_dir = fs::path(::testing::TempDir()) /
+                       ("paraview_output_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(options.output_dir);
   options.progress = false;
   const RunOutcome outcome = run_scene(std::move(scene), options);

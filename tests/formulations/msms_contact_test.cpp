@@ -472,6 +472,7 @@ class CountingContact final : public ElementPairContact {
 
 TEST(ElementPairContactHistoryTest, RollbackReturnsToTheCommittedHistory) {
   Scene scene = read_scene(scene_path("validation/crossing_cantilevers_circular.toml"));
+  scene.contact.screen = false;  // every candidate is evaluated: the history is the subject
   const Model& model = scene.model;
   CountingContact contact(model, scene.contact);
   const ModelState state = initial_state(model);
