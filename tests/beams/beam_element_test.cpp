@@ -4,6 +4,7 @@
 // constant curvature against closed forms, curved stress-free references (2.13) and
 // commits (2.14).
 #include "beams/beam_element.hpp"
+#include "tests/support/finite_difference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -169,38 +170,16 @@ BeamElementResult<NumNodes> evaluate(const ElementCase<NumNodes>& element,
   return result;
 }
 
-struct DerivativeErrors {
-  double residual = 0.0;              ///< max |r − FD(Π)| / max |r|
-  double tangent = 0.0;               ///< max |K − FD(r)| / max |K|
-  double fd_tangent_asymmetry = 0.0;  ///< max |K_FD − K_FDᵀ| / max |K|
-  double tangent_asymmetry = 0.0;     ///< max |K − Kᵀ| / max |K|
-};
-
+/// The element as the function under test of the shared checker: DOFs [u, α] per node
+/// perturbed additively from the case's current state.
 template <int NumNodes>
-DerivativeErrors derivative_errors(const ElementCase<NumNodes>& element,
-                                   const SectionStiffness& stiffness, double step) {
-  constexpr int kDofs = kDofsPerNode * NumNodes;
-  const DofVector<NumNodes> zero = DofVector<NumNodes>::Zero();
-  const BeamElementResult<NumNodes> exact = evaluate<NumNodes>(element, stiffness, zero, true);
-  DofVector<NumNodes> residual_fd;
-  DofMatrix<NumNodes> tangent_fd;
-  for (int k = 0; k < kDofs; ++k) {
-    const DofVector<NumNodes> delta = step * DofVector<NumNodes>::Unit(k);
-    const BeamElementResult<NumNodes> plus = evaluate<NumNodes>(element, stiffness, delta, false);
-    const BeamElementResult<NumNodes> minus = evaluate<NumNodes>(element, stiffness, -delta, false);
-    residual_fd(k) = (plus.energy - minus.energy) / (2.0 * step);
-    tangent_fd.col(k) = (plus.residual - minus.residual) / (2.0 * step);
-  }
-  const double residual_scale = exact.residual.cwiseAbs().maxCoeff();
-  const double tangent_scale = exact.tangent.cwiseAbs().maxCoeff();
-  DerivativeErrors errors;
-  errors.residual = (exact.residual - residual_fd).cwiseAbs().maxCoeff() / residual_scale;
-  errors.tangent = (exact.tangent - tangent_fd).cwiseAbs().maxCoeff() / tangent_scale;
-  errors.fd_tangent_asymmetry =
-      (tangent_fd - tangent_fd.transpose()).cwiseAbs().maxCoeff() / tangent_scale;
-  errors.tangent_asymmetry =
-      (exact.tangent - exact.tangent.transpose()).cwiseAbs().maxCoeff() / tangent_scale;
-  return errors;
+test_support::Evaluator element_evaluator(const ElementCase<NumNodes>& element,
+                                          const SectionStiffness& stiffness) {
+  return [&element, &stiffness](const Eigen::VectorXd& delta, bool with_tangent) {
+    const BeamElementResult<NumNodes> result =
+        evaluate<NumNodes>(element, stiffness, DofVector<NumNodes>(delta), with_tangent);
+    return test_support::Evaluated{result.energy, result.residual, result.tangent};
+  };
 }
 
 template <int NumNodes>
@@ -210,13 +189,15 @@ void check_derivatives_by_finite_differences(const SectionStiffness& stiffness, 
     for (const bool committed : {false, true}) {
       for (int trial = 0; trial < 4; ++trial) {
         const ElementCase<NumNodes> element = random_case<NumNodes>(rng, curved, committed);
-        const DerivativeErrors errors = derivative_errors<NumNodes>(element, stiffness, 1e-6);
+        const test_support::DerivativeErrors errors = test_support::check_derivatives(
+            element_evaluator<NumNodes>(element, stiffness),
+            Eigen::VectorXd::Constant(kDofsPerNode * NumNodes, 1e-6));
         SCOPED_TRACE(testing::Message()
                      << "curved " << curved << " committed " << committed << " trial " << trial);
-        EXPECT_LT(errors.residual, 1e-6);
-        EXPECT_LT(errors.tangent, 1e-6);
-        EXPECT_LT(errors.fd_tangent_asymmetry, 1e-6);
-        EXPECT_EQ(errors.tangent_asymmetry, 0.0);
+        EXPECT_LT(errors.residual, 1e-6) << errors.worst_residual;
+        EXPECT_LT(errors.tangent, 1e-6) << errors.worst;
+        EXPECT_LT(errors.fd_asymmetry, 1e-6);
+        EXPECT_EQ(errors.asymmetry, 0.0);
       }
     }
   }

@@ -4,6 +4,7 @@
 // inverse maps (1.6), and many-turn updated-Lagrangian composition (1.7). Singular
 // cases are named: near zero, near π.
 #include "beams/rotation.hpp"
+#include "tests/support/finite_difference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -36,11 +37,10 @@ Vec3 rodrigues_vector(const Vec3& unit_axis, double angle) {
   return 2.0 * std::tan(0.5 * angle) * unit_axis;
 }
 
-// Five-point central difference of a vector- or matrix-valued function along t.
-// Returns the evaluated plain type (not an Eigen expression over temporaries).
+// The shared checker's five-point difference of a vector- or matrix-valued f(t) at t = 0.
 template <class F>
-auto five_point_difference(const F& f, double step) -> decltype(f(0.0)) {
-  return ((f(-2.0 * step) - f(2.0 * step)) + 8.0 * (f(step) - f(-step))) / (12.0 * step);
+auto five_point_difference(const F& f, double step) {
+  return test_support::derivative(f, step, test_support::Stencil::five_point);
 }
 
 // Angles that cover generic values and both singular ends of one step.

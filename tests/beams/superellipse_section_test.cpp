@@ -5,6 +5,7 @@
 // constant (2.16), (2.17) against the exact ellipse value and the rectangle series,
 // the bounding radius (3.5), and argument validation.
 #include "beams/superellipse_section.hpp"
+#include "tests/support/finite_difference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -24,10 +25,11 @@ namespace {
 constexpr double pi = std::numbers::pi;
 const std::vector<double> exponents = {2.0, 2.5, 3.0, 10.0, 20.0};
 
+// The shared checker's five-point difference of f at x.
 template <class F>
-auto five_point_difference(const F& f, double x, double step) -> decltype(f(x)) {
-  return ((f(x - 2.0 * step) - f(x + 2.0 * step)) + 8.0 * (f(x + step) - f(x - step))) /
-         (12.0 * step);
+auto five_point_difference(const F& f, double x, double step) {
+  return test_support::derivative([&](double t) { return f(x + t); }, step,
+                                  test_support::Stencil::five_point);
 }
 
 // Distance of θ from the nearest multiple of π/2.

@@ -2,6 +2,7 @@
 // every derivative against central finite differences on random deformed poses
 // for n = 2, 2.5, 3, 6 and several semi-axes, and the outward normal's sign.
 #include "formulations/msms/beam_surface.hpp"
+#include "tests/support/finite_difference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -49,28 +50,26 @@ ElementSurfaceNodes random_nodes(std::mt19937& rng, const SuperellipseSection& s
   return nodes;
 }
 
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+constexpr double kTolerance = 1e-6;
 
-// Largest relative error seen by relative_error() in the current test (recorded as a
+// Largest relative error seen by expect_close() in the current test (recorded as a
 // test property, so the measured accuracy is visible in the XML output).
 double worst_error = 0.0;
 
-// max |analytic − fd| relative to max(|analytic|, floor).
-double relative_error(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& fd, double floor) {
-  const double error = max_abs(analytic - fd) / std::max(max_abs(analytic), floor);
-  worst_error = std::max(worst_error, error);
-  return error;
+// max |analytic − fd| relative to max(max |analytic|, floor) is below kTolerance.
+void expect_close(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& fd, double floor,
+                  const char* what) {
+  const test_support::Comparison c = test_support::compare(analytic, fd, floor);
+  worst_error = std::max(worst_error, c.error);
+  EXPECT_LT(c.error, kTolerance) << what << c.worst;
 }
 
-// Node-DOF perturbation k ∈ [0, 12) of d_e = [u_1, α_1, u_2, α_2].
-ElementSurfaceNodes perturbed(const ElementSurfaceNodes& nodes, int k, double h) {
+// The element with node-DOF increments δ = [u_1, α_1, u_2, α_2] added.
+ElementSurfaceNodes perturbed(const ElementSurfaceNodes& nodes, const Eigen::VectorXd& delta) {
   ElementSurfaceNodes p = nodes;
-  const int node = k / 6;
-  const int local = k % 6;
-  if (local < 3) {
-    p.position[node][local] += h;
-  } else {
-    p.alpha[node][local - 3] += h;
+  for (int node = 0; node < 2; ++node) {
+    p.position[node] += delta.segment<3>(6 * node);
+    p.alpha[node] += delta.segment<3>(6 * node + 3);
   }
   return p;
 }
@@ -98,14 +97,15 @@ class BeamSurfaceTest : public ::testing::Test {
 
 std::vector<std::unique_ptr<SuperellipseSection>>* BeamSurfaceTest::sections_ = nullptr;
 
-constexpr double kTolerance = 1e-6;
 constexpr int kPosesPerSection = 6;
+constexpr double kStep = 1e-6;  // in ζ, θ, positions [m] and Rodrigues increments
+const Eigen::VectorXd kConvectiveSteps = Eigen::VectorXd::Constant(2, kStep);
+const Eigen::VectorXd kDofSteps = Eigen::VectorXd::Constant(12, kStep);
 
 TEST_F(BeamSurfaceTest, ConvectiveDerivativesMatchFiniteDifferences) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> zeta_dist(-1.2, 1.2);
   std::uniform_real_distribution<double> theta_dist(0.0, 2.0 * kPi);
-  const double h = 1e-6;
   for (const auto& section : *sections_) {
     for (int pose = 0; pose < kPosesPerSection; ++pose) {
       const BeamSurface surface(random_nodes(rng, *section));
@@ -114,21 +114,24 @@ TEST_F(BeamSurfaceTest, ConvectiveDerivativesMatchFiniteDifferences) {
       const SurfacePoint p = surface.evaluate(zeta, theta);
       EXPECT_LT((p.position - surface.position(zeta, theta)).norm(), 1e-15);
 
-      const SurfacePoint zp = surface.evaluate(zeta + h, theta);
-      const SurfacePoint zm = surface.evaluate(zeta - h, theta);
-      const SurfacePoint tp = surface.evaluate(zeta, theta + h);
-      const SurfacePoint tm = surface.evaluate(zeta, theta - h);
+      // Differences in (ζ, θ) of Γ, Γ,ζ and Γ,θ: columns ∂/∂ζ, ∂/∂θ.
+      const auto along = [&](Vec3 SurfacePoint::*field) {
+        return test_support::jacobian(
+            [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
+              return surface.evaluate(zeta + d[0], theta + d[1]).*field;
+            },
+            kConvectiveSteps);
+      };
+      const Eigen::MatrixXd position_fd = along(&SurfacePoint::position);
+      const Eigen::MatrixXd d_zeta_fd = along(&SurfacePoint::d_zeta);
+      const Eigen::MatrixXd d_theta_fd = along(&SurfacePoint::d_theta);
       const double scale = section->a() + section->b();
-      EXPECT_LT(relative_error(p.d_zeta, (zp.position - zm.position) / (2 * h), scale), kTolerance);
-      EXPECT_LT(relative_error(p.d_theta, (tp.position - tm.position) / (2 * h), scale),
-                kTolerance);
-      EXPECT_LT(relative_error(p.d_zeta_theta, (tp.d_zeta - tm.d_zeta) / (2 * h), scale),
-                kTolerance);
-      EXPECT_LT(relative_error(p.d_zeta_theta, (zp.d_theta - zm.d_theta) / (2 * h), scale),
-                kTolerance);
-      EXPECT_LT(relative_error(p.d_theta_theta, (tp.d_theta - tm.d_theta) / (2 * h), scale),
-                kTolerance);
-      EXPECT_LT(((zp.d_zeta - zm.d_zeta) / (2 * h)).norm(), 1e-8);  // Γ,ζζ = 0
+      expect_close(p.d_zeta, position_fd.col(0), scale, "Γ,ζ ");
+      expect_close(p.d_theta, position_fd.col(1), scale, "Γ,θ ");
+      expect_close(p.d_zeta_theta, d_zeta_fd.col(1), scale, "Γ,ζθ from Γ,ζ ");
+      expect_close(p.d_zeta_theta, d_theta_fd.col(0), scale, "Γ,ζθ from Γ,θ ");
+      expect_close(p.d_theta_theta, d_theta_fd.col(1), scale, "Γ,θθ ");
+      EXPECT_LT(d_zeta_fd.col(0).norm(), 1e-8);  // Γ,ζζ = 0
     }
   }
 }
@@ -137,7 +140,6 @@ TEST_F(BeamSurfaceTest, DofJacobianMatchesFiniteDifferences) {
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> zeta_dist(-1.0, 1.0);
   std::uniform_real_distribution<double> theta_dist(0.0, 2.0 * kPi);
-  const double h = 1e-6;
   for (const auto& section : *sections_) {
     for (int pose = 0; pose < kPosesPerSection; ++pose) {
       const ElementSurfaceNodes nodes = random_nodes(rng, *section);
@@ -145,13 +147,12 @@ TEST_F(BeamSurfaceTest, DofJacobianMatchesFiniteDifferences) {
       const double zeta = zeta_dist(rng);
       const double theta = theta_dist(rng);
       const Matrix3x12 analytic = surface.dof_jacobian(surface.evaluate(zeta, theta));
-      Matrix3x12 fd;
-      for (int k = 0; k < 12; ++k) {
-        const Vec3 plus = BeamSurface(perturbed(nodes, k, h)).position(zeta, theta);
-        const Vec3 minus = BeamSurface(perturbed(nodes, k, -h)).position(zeta, theta);
-        fd.col(k) = (plus - minus) / (2 * h);
-      }
-      EXPECT_LT(relative_error(analytic, fd, 1.0), kTolerance);
+      const Eigen::MatrixXd fd = test_support::jacobian(
+          [&](const Eigen::VectorXd& delta) -> Eigen::VectorXd {
+            return BeamSurface(perturbed(nodes, delta)).position(zeta, theta);
+          },
+          kDofSteps);
+      expect_close(analytic, fd, 1.0, "∂Γ/∂d ");
       // The α blocks are −N_i skew(R_i c) Ξ(α_i) (docs/formulation.md (3.9), used in (5.4)).
       const SectionPoint c = section->point(theta);
       const double n1 = 0.5 * (1 - zeta);
@@ -168,7 +169,6 @@ TEST_F(BeamSurfaceTest, ContractedDofHessianMatchesFiniteDifferences) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> zeta_dist(-1.0, 1.0);
   std::uniform_real_distribution<double> theta_dist(0.0, 2.0 * kPi);
-  const double h = 1e-6;
   for (const auto& section : *sections_) {
     for (int pose = 0; pose < kPosesPerSection; ++pose) {
       const ElementSurfaceNodes nodes = random_nodes(rng, *section);
@@ -186,17 +186,14 @@ TEST_F(BeamSurfaceTest, ContractedDofHessianMatchesFiniteDifferences) {
             surface.contracted_rotation_hessian(point, w, node);
       }
       EXPECT_EQ((analytic - blocks).cwiseAbs().maxCoeff(), 0.0);
-      Matrix12 fd;
-      for (int k = 0; k < 12; ++k) {
-        const BeamSurface plus(perturbed(nodes, k, h));
-        const BeamSurface minus(perturbed(nodes, k, -h));
-        const Eigen::Matrix<double, 1, 12> gp =
-            w.transpose() * plus.dof_jacobian(plus.evaluate(zeta, theta));
-        const Eigen::Matrix<double, 1, 12> gm =
-            w.transpose() * minus.dof_jacobian(minus.evaluate(zeta, theta));
-        fd.col(k) = ((gp - gm) / (2 * h)).transpose();
-      }
-      EXPECT_LT(relative_error(analytic, fd, 0.1), kTolerance);
+      // Differences of the gradient (∂Γ/∂d)ᵀ w.
+      const Eigen::MatrixXd fd = test_support::jacobian(
+          [&](const Eigen::VectorXd& delta) -> Eigen::VectorXd {
+            const BeamSurface moved(perturbed(nodes, delta));
+            return moved.dof_jacobian(moved.evaluate(zeta, theta)).transpose() * w;
+          },
+          kDofSteps);
+      expect_close(analytic, fd, 0.1, "∂²(w·Γ)/∂d² ");
     }
   }
 }
@@ -205,7 +202,6 @@ TEST_F(BeamSurfaceTest, ContractedMixedHessianMatchesFiniteDifferences) {
   std::mt19937 rng(14);
   std::uniform_real_distribution<double> zeta_dist(-1.0, 1.0);
   std::uniform_real_distribution<double> theta_dist(0.0, 2.0 * kPi);
-  const double h = 1e-6;
   for (const auto& section : *sections_) {
     for (int pose = 0; pose < kPosesPerSection; ++pose) {
       const BeamSurface surface(random_nodes(rng, *section));
@@ -214,26 +210,22 @@ TEST_F(BeamSurfaceTest, ContractedMixedHessianMatchesFiniteDifferences) {
       const Vec3 w = random_vector(rng, 1.0);
       const Matrix2x12 analytic =
           surface.contracted_mixed_hessian(surface.evaluate(zeta, theta), w);
-      Matrix2x12 fd;
-      fd.row(0) = w.transpose() *
-                  (surface.dof_jacobian(surface.evaluate(zeta + h, theta)) -
-                   surface.dof_jacobian(surface.evaluate(zeta - h, theta))) /
-                  (2 * h);
-      fd.row(1) = w.transpose() *
-                  (surface.dof_jacobian(surface.evaluate(zeta, theta + h)) -
-                   surface.dof_jacobian(surface.evaluate(zeta, theta - h))) /
-                  (2 * h);
-      EXPECT_LT(relative_error(analytic, fd, 0.1), kTolerance);
+      // Differences in (ζ, θ) of the gradient (∂Γ/∂d)ᵀ w: rows ∂/∂ζ, ∂/∂θ.
+      const auto contracted_gradient = [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
+        const SurfacePoint moved = surface.evaluate(zeta + d[0], theta + d[1]);
+        return surface.dof_jacobian(moved).transpose() * w;
+      };
+      const Eigen::MatrixXd fd =
+          test_support::jacobian(contracted_gradient, kConvectiveSteps).transpose();
+      expect_close(analytic, fd, 0.1, "∂²(w·Γ)/∂c∂d ");
       // Cross-check row 1 against ∂/∂d of w·Γ,θ (the other order of differentiation).
       const ElementSurfaceNodes& nodes = surface.nodes();
-      for (int k = 0; k < 12; ++k) {
-        const double plus =
-            w.dot(BeamSurface(perturbed(nodes, k, h)).evaluate(zeta, theta).d_theta);
-        const double minus =
-            w.dot(BeamSurface(perturbed(nodes, k, -h)).evaluate(zeta, theta).d_theta);
-        EXPECT_NEAR(analytic(1, k), (plus - minus) / (2 * h),
-                    kTolerance * std::max(1.0, max_abs(analytic)));
-      }
+      const Eigen::VectorXd fd_theta = test_support::gradient(
+          [&](const Eigen::VectorXd& delta) {
+            return w.dot(BeamSurface(perturbed(nodes, delta)).evaluate(zeta, theta).d_theta);
+          },
+          kDofSteps);
+      expect_close(analytic.row(1), fd_theta.transpose(), 1.0, "∂(w·Γ,θ)/∂d ");
     }
   }
 }

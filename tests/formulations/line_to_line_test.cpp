@@ -56,12 +56,16 @@ TEST(LinePenaltyLawTest, LawsAreContinuousWithTheirDerivatives) {
   for (const LinePenaltyLaw kind : {LinePenaltyLaw::linear, LinePenaltyLaw::quadratic}) {
     const LinePenalty law{kind, 3e6, 0.004};
     for (double g = -0.02; g <= 0.01; g += 1.37e-4) {
-      double phi, d_phi, dd_phi, phi_p, d_phi_p, dd_phi_p, phi_m, d_phi_m, dd_phi_m;
-      const double h = 1e-7;
+      double phi, d_phi, dd_phi;
       law.evaluate(g, phi, d_phi, dd_phi);
-      law.evaluate(g + h, phi_p, d_phi_p, dd_phi_p);
-      law.evaluate(g - h, phi_m, d_phi_m, dd_phi_m);
-      EXPECT_NEAR((phi_p - phi_m) / (2 * h), d_phi, 1e-6 * 3e6 * 0.02) << g;
+      const double fd = test_support::derivative(
+          [&](double t) {
+            double phi_t, d_phi_t, dd_phi_t;
+            law.evaluate(g + t, phi_t, d_phi_t, dd_phi_t);
+            return phi_t;
+          },
+          1e-7);
+      EXPECT_NEAR(fd, d_phi, 1e-6 * 3e6 * 0.02) << g;
       EXPECT_LE(d_phi, 0.0);  // the load pushes apart
       EXPECT_EQ(law.acts(g), d_phi != 0.0 || (kind == LinePenaltyLaw::linear && g < 0.0)) << g;
     }

@@ -5,6 +5,7 @@
 #include "formulations/msms/msms_local_problem.hpp"
 #include "formulations/msms/msms_local_problem_internal.hpp"
 #include "tests/formulations/msms_test_support.hpp"
+#include "tests/support/finite_difference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -69,23 +70,24 @@ TEST(MsmsLocalProblemTest, ResidualAndHessianMatchFiniteDifferences) {
   const SuperellipseSection sections[] = {SuperellipseSection(0.2, 0.1, 2.0),
                                           SuperellipseSection(0.1, 0.15, 2.5),
                                           SuperellipseSection(0.12, 0.1, 6.0)};
-  const double h = 1e-6;
+  const Eigen::VectorXd steps = Eigen::VectorXd::Constant(4, 1e-6);
   for (int trial = 0; trial < 12; ++trial) {
     const BeamSurface a(random_nodes(rng, sections[trial % 3], Vec3::Zero()));
     const BeamSurface b(random_nodes(rng, sections[(trial + 1) % 3], random_vector(rng, 0.5)));
     const Eigen::Vector4d c(u(rng), 3.0 * u(rng) + 3.2, u(rng), 3.0 * u(rng) + 3.2);
     const MsmsLocalEvaluation ev = evaluate_msms_local(a, b, c);
     EXPECT_NEAR((ev.hessian - ev.hessian.transpose()).norm(), 0.0, 1e-14);
-    for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector4d dc = h * Eigen::Vector4d::Unit(k);
-      const double fd = (objective(a, b, c + dc) - objective(a, b, c - dc)) / (2 * h);
-      EXPECT_NEAR(ev.residual[k], fd, 1e-6 * std::max(1.0, ev.residual.cwiseAbs().maxCoeff()));
-      const Eigen::Vector4d fd_h = (evaluate_msms_local(a, b, c + dc).residual -
-                                    evaluate_msms_local(a, b, c - dc).residual) /
-                                   (2 * h);
-      EXPECT_LT((ev.hessian.col(k) - fd_h).cwiseAbs().maxCoeff(),
-                1e-6 * std::max(1.0, ev.hessian.cwiseAbs().maxCoeff()));
-    }
+    // f and its gradient at c + δc; the tolerances are relative to max(max |·|, 1).
+    const auto f = [&](const Eigen::VectorXd& dc) { return objective(a, b, c + dc); };
+    const auto gradient = [&](const Eigen::VectorXd& dc) -> Eigen::VectorXd {
+      return evaluate_msms_local(a, b, c + dc).residual;
+    };
+    const test_support::Comparison residual =
+        test_support::compare(ev.residual, test_support::gradient(f, steps), 1.0);
+    EXPECT_LT(residual.error, 1e-6) << "trial " << trial << ": " << residual.worst;
+    const test_support::Comparison hessian =
+        test_support::compare(ev.hessian, test_support::jacobian(gradient, steps), 1.0);
+    EXPECT_LT(hessian.error, 1e-6) << "trial " << trial << ": " << hessian.worst;
   }
 }
 
@@ -94,21 +96,23 @@ TEST(MsmsLocalProblemTest, NormalAlignmentJacobianMatchesFiniteDifferences) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const SuperellipseSection sa(0.2, 0.1, 2.0);
   const SuperellipseSection sb(0.1, 0.15, 3.0);
-  const double h = 1e-6;
   for (int trial = 0; trial < 10; ++trial) {
     const BeamSurface a(random_nodes(rng, sa, Vec3::Zero()));
     const BeamSurface b(random_nodes(rng, sb, random_vector(rng, 0.5)));
     const Eigen::Vector4d c(u(rng), 3.0 * u(rng) + 3.2, u(rng), 3.0 * u(rng) + 3.2);
-    Eigen::Vector4d e, ep, em;
-    Eigen::Matrix4d jac, unused;
+    Eigen::Vector4d e;
+    Eigen::Matrix4d jac;
     msms_normal_alignment_system(a, b, c, e, jac);
-    for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector4d dc = h * Eigen::Vector4d::Unit(k);
-      msms_normal_alignment_system(a, b, c + dc, ep, unused);
-      msms_normal_alignment_system(a, b, c - dc, em, unused);
-      EXPECT_LT((jac.col(k) - (ep - em) / (2 * h)).cwiseAbs().maxCoeff(),
-                1e-6 * std::max(1.0, jac.cwiseAbs().maxCoeff()));
-    }
+    const Eigen::MatrixXd fd = test_support::jacobian(
+        [&](const Eigen::VectorXd& dc) -> Eigen::VectorXd {
+          Eigen::Vector4d moved;
+          Eigen::Matrix4d unused;
+          msms_normal_alignment_system(a, b, c + dc, moved, unused);
+          return moved;
+        },
+        Eigen::VectorXd::Constant(4, 1e-6));
+    const test_support::Comparison comparison = test_support::compare(jac, fd, 1.0);
+    EXPECT_LT(comparison.error, 1e-6) << "trial " << trial << ": " << comparison.worst;
   }
 }
 

@@ -5,6 +5,7 @@
 #include "formulations/msms/msms_pair_kernel.hpp"
 #include "formulations/msms/msms_local_problem_internal.hpp"
 #include "tests/formulations/msms_test_support.hpp"
+#include "tests/support/finite_difference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -58,16 +59,13 @@ Pair random_penetrating_pair(std::mt19937& rng, const SuperellipseSection& sa,
   return pair;
 }
 
-// Perturb DOF k ∈ [0, 24) of the pair.
-Pair perturbed(const Pair& pair, int k, double h) {
+// The pair with DOF increments δ (24: [u, α] per node, A's two nodes first) added.
+Pair perturbed(const Pair& pair, const Eigen::VectorXd& delta) {
   Pair p = pair;
-  ElementSurfaceNodes& e = k < 12 ? p.a : p.b;
-  const int node = (k % 12) / 6;
-  const int local = k % 6;
-  if (local < 3) {
-    e.position[node][local] += h;
-  } else {
-    e.alpha[node][local - 3] += h;
+  for (int k = 0; k < 4; ++k) {
+    ElementSurfaceNodes& e = k < 2 ? p.a : p.b;
+    e.position[k % 2] += delta.segment<3>(6 * k);
+    e.alpha[k % 2] += delta.segment<3>(6 * k + 3);
   }
   return p;
 }
@@ -103,9 +101,19 @@ MsmsPairResult kernel(const Pair& pair, const Eigen::Vector4d& start, bool was_p
 
 double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
+// The kernel at the pair perturbed by δ, c* re-solved from `start` (the base solution,
+// continued as penetrating); every perturbed state must still be in contact.
+test_support::Evaluator pair_evaluator(const Pair& pair, const Eigen::Vector4d& start) {
+  return [&pair, start](const Eigen::VectorXd& delta, bool) {
+    const MsmsPairResult r = kernel(perturbed(pair, delta), start, true);
+    EXPECT_TRUE(r.active) << "status " << static_cast<int>(r.local.status) << " iterations "
+                          << r.local.iterations;
+    return test_support::Evaluated{r.energy, r.residual, r.tangent};
+  };
+}
+
 TEST_F(MsmsPairKernelTest, ResidualAndTangentMatchFiniteDifferences) {
   std::mt19937 rng(31);
-  const double h = 1e-6;
   double worst_residual = 0.0;
   double worst_tangent = 0.0;
   for (int trial = 0; trial < 10; ++trial) {
@@ -113,22 +121,13 @@ TEST_F(MsmsPairKernelTest, ResidualAndTangentMatchFiniteDifferences) {
     const MsmsPairResult base = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
     ASSERT_TRUE(base.active) << "trial " << trial << " status "
                              << static_cast<int>(base.local.status);
-    MsmsPairVector fd_residual;
-    MsmsPairMatrix fd_tangent;
-    for (int k = 0; k < kMsmsPairDofs; ++k) {
-      const MsmsPairResult plus = kernel(perturbed(pair, k, h), base.local.c, true);
-      const MsmsPairResult minus = kernel(perturbed(pair, k, -h), base.local.c, true);
-      ASSERT_TRUE(plus.active && minus.active);
-      fd_residual[k] = (plus.energy - minus.energy) / (2 * h);
-      fd_tangent.col(k) = (plus.residual - minus.residual) / (2 * h);
-    }
-    const double residual_error = max_abs(base.residual - fd_residual) / max_abs(base.residual);
-    const double tangent_error = max_abs(base.tangent - fd_tangent) / max_abs(base.tangent);
-    worst_residual = std::max(worst_residual, residual_error);
-    worst_tangent = std::max(worst_tangent, tangent_error);
-    EXPECT_LT(residual_error, 1e-6) << "trial " << trial;
-    EXPECT_LT(tangent_error, 1e-6) << "trial " << trial;
-    EXPECT_LT(max_abs(base.tangent - base.tangent.transpose()) / max_abs(base.tangent), 1e-10);
+    const test_support::DerivativeErrors errors = test_support::check_derivatives(
+        pair_evaluator(pair, base.local.c), Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-6));
+    worst_residual = std::max(worst_residual, errors.residual);
+    worst_tangent = std::max(worst_tangent, errors.tangent);
+    EXPECT_LT(errors.residual, 1e-6) << "trial " << trial << ": " << errors.worst_residual;
+    EXPECT_LT(errors.tangent, 1e-6) << "trial " << trial << ": " << errors.worst;
+    EXPECT_LT(errors.asymmetry, 1e-10);
   }
   std::ostringstream summary;
   summary << std::scientific << worst_residual << " " << worst_tangent;
@@ -243,22 +242,6 @@ TEST_F(MsmsPairKernelTest, PaperCaseOneForceAndZeroAxisMomentForCircles) {
   EXPECT_GT(std::abs(rt.moment_on_a_about_axis_point.x()), 1e-3 * rt.force_on_a.norm());
 }
 
-// Perturb the pair along a 24-vector of DOF increments.
-Pair perturbed_along(const Pair& pair, const MsmsPairVector& direction, double h) {
-  Pair p = pair;
-  for (int k = 0; k < kMsmsPairDofs; ++k) {
-    ElementSurfaceNodes& e = k < 12 ? p.a : p.b;
-    const int node = (k % 12) / 6;
-    const int local = k % 6;
-    if (local < 3) {
-      e.position[node][local] += h * direction[k];
-    } else {
-      e.alpha[node][local - 3] += h * direction[k];
-    }
-  }
-  return p;
-}
-
 // Rigid translation of element A along `t` (both end nodes).
 MsmsPairVector translation_of_a(const Vec3& t) {
   MsmsPairVector v = MsmsPairVector::Zero();
@@ -315,7 +298,7 @@ TEST_F(MsmsPairKernelTest, DegenerateContactsHaveExactResidualAndSymmetricTangen
     const MsmsPairResult base = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
     ASSERT_EQ(base.local.status, LocalStatus::near_parallel) << "pair " << i;
     ASSERT_TRUE(base.active) << "pair " << i;
-    const double scale = max_abs(base.residual);
+    const test_support::Evaluator evaluate = pair_evaluator(pair, base.local.c);
     for (int trial = 0; trial < 4; ++trial) {
       MsmsPairVector v = MsmsPairVector::NullaryExpr(
           [&] { return std::uniform_real_distribution<double>(-1.0, 1.0)(rng); });
@@ -325,24 +308,15 @@ TEST_F(MsmsPairKernelTest, DegenerateContactsHaveExactResidualAndSymmetricTangen
         for (int node = 1; node < 4; node += 2) v.segment<3>(6 * node) = v.segment<3>(6 * node - 6);
         for (int node = 0; node < 4; ++node) v.segment<3>(6 * node + 3).setZero();
       }
-      const MsmsPairResult plus = kernel(perturbed_along(pair, v, h), base.local.c, true);
-      const MsmsPairResult minus = kernel(perturbed_along(pair, v, -h), base.local.c, true);
-      ASSERT_TRUE(plus.active && minus.active)
-          << "pair " << i << " statuses " << static_cast<int>(plus.local.status) << " "
-          << static_cast<int>(minus.local.status) << " iterations " << plus.local.iterations << " "
-          << minus.local.iterations;
-      const double fd = (plus.energy - minus.energy) / (2 * h);
-      EXPECT_NEAR(base.residual.dot(v), fd, 1e-6 * scale * v.cwiseAbs().sum()) << "pair " << i;
+      const test_support::DirectionalErrors errors =
+          test_support::check_directional_derivatives(evaluate, v, h);
+      EXPECT_LT(errors.residual, 1e-6) << "pair " << i << " trial " << trial;
     }
     EXPECT_LT(max_abs(base.tangent - base.tangent.transpose()), 1e-10 * max_abs(base.tangent));
-    {
-      const MsmsPairVector v = translation_of_a(Vec3::UnitZ());
-      const MsmsPairResult plus = kernel(perturbed_along(pair, v, h), base.local.c, true);
-      const MsmsPairResult minus = kernel(perturbed_along(pair, v, -h), base.local.c, true);
-      ASSERT_TRUE(plus.active && minus.active);
-      const MsmsPairVector fd = (plus.residual - minus.residual) / (2 * h);
-      EXPECT_LT(max_abs(base.tangent * v - fd), 1e-6 * max_abs(base.tangent)) << "pair " << i;
-    }
+    // ‖v‖₁ = 2 for the translation: 5e-7 relative to max |K| ‖v‖₁ is 1e-6 max |K|.
+    const test_support::DirectionalErrors normal =
+        test_support::check_directional_derivatives(evaluate, translation_of_a(Vec3::UnitZ()), h);
+    EXPECT_LT(normal.tangent, 5e-7) << "pair " << i << ": " << normal.worst;
   }
 }
 
