@@ -4,7 +4,8 @@
 // from the converged configuration, the line-to-line Gauss points and the
 // point-to-point point each re-solved from scratch at every perturbed state. Below φ_l
 // (line-to-line only), between φ_l and φ_p (both parts, blended) and above φ_p
-// (point-to-point only), for linear and quadratic elements.
+// (point-to-point only), for linear and quadratic elements; and the same check of the
+// two parts on their own, through the line_to_line and point_to_point formulations.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -56,8 +57,10 @@ TEST(AllAngleWeightTest, BlendsSmoothlyBetweenTheTwoAngles) {
 }
 
 // Two one-element beams of length 2 and radius 0.05: A along x, B at `angle_deg` to A in
-// the plane z = 0.095 (overlap 5 mm where the axes cross), crossing above A's ξ = 0.1.
-Scene crossing_scene(double angle_deg, const std::string& element_type) {
+// the plane z = 0.095 (overlap 5 mm where the axes cross), crossing above A's ξ = 0.1;
+// contact by `formulation`.
+Scene crossing_scene(double angle_deg, const std::string& element_type,
+                     const std::string& formulation) {
   const double angle = angle_deg * kDegree;
   const Vec3 top(0.1, 0.0, 2.0 * kRadius - 0.005);
   const Vec3 tb(std::cos(angle), std::sin(angle), 0.0);
@@ -75,7 +78,7 @@ Scene crossing_scene(double angle_deg, const std::string& element_type) {
   beam("A", Vec3(-1.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0));
   beam("B", start, end);
   text << "[[step]]\nname = \"hold\"\nend_time = 1.0\nsubsteps = 1\n"
-       << "[contact]\nformulation = \"all_angle\"\npenalty = " << kPointPenalty
+       << "[contact]\nformulation = \"" << formulation << "\"\npenalty = " << kPointPenalty
        << "\n[contact.all_angle]\nline_penalty = " << kLinePenalty << "\n";
   return parse_scene(text.str(), "all_angle_crossing.toml");
 }
@@ -153,28 +156,36 @@ PairEvaluator base_evaluator(const Scene& scene) {
   return evaluate;
 }
 
-void check_pair_derivatives(const std::string& element_type) {
-  for (const Regime regime :
-       {Regime{5.0, true, false}, Regime{15.0, true, true}, Regime{40.0, false, true}}) {
-    SCOPED_TRACE(testing::Message() << element_type << " at " << regime.angle_deg << "°");
-    const Scene scene = crossing_scene(regime.angle_deg, element_type);
+// Residual and tangent of the pair through `formulation` against finite differences, at
+// the crossing angle of each regime (which says which parts must act).
+void check_pair_derivatives(const std::string& formulation, const std::string& element_type,
+                            std::initializer_list<Regime> regimes) {
+  // Index of the point-to-point point within the pair; line_to_line has none.
+  const int point_index = formulation == "point_to_point" ? 0 : kLinePoints;
+  const bool has_point = formulation != "line_to_line";
+  for (const Regime regime : regimes) {
+    SCOPED_TRACE(testing::Message()
+                 << formulation << ", " << element_type << " at " << regime.angle_deg << "°");
+    const Scene scene = crossing_scene(regime.angle_deg, element_type, formulation);
     PairEvaluator evaluate = base_evaluator(scene);
     const int nodes = static_cast<int>(scene.model.nodes.size());
     const test_support::Evaluated at_base = evaluate(Eigen::VectorXd::Zero(3 * nodes), false);
     int line_points = 0, point_points = 0;
     for (const ContactReport& report : evaluate.reports) {
-      (report.point == kLinePoints ? point_points : line_points) += 1;
+      (has_point && report.point == point_index ? point_points : line_points) += 1;
       EXPECT_GT(std::abs(report.gap), 1e-5) << "point " << report.point << " near its kink";
     }
     EXPECT_EQ(line_points > 0, regime.line_part);
     EXPECT_EQ(point_points, regime.point_part ? 1 : 0);
     ASSERT_GT(at_base.energy, 0.0);
     // The point-to-point point carries ω ε |g| with ω of the converged crossing angle
-    // (straight beams at rest: the scene's angle).
+    // (straight beams at rest: the scene's angle); ω = 1 for point_to_point itself.
     const double weight =
-        all_angle_weight(regime.angle_deg * kDegree, 10.0 * kDegree, 20.0 * kDegree);
+        formulation == "all_angle"
+            ? all_angle_weight(regime.angle_deg * kDegree, 10.0 * kDegree, 20.0 * kDegree)
+            : 1.0;
     for (const ContactReport& report : evaluate.reports) {
-      if (report.point != kLinePoints) continue;
+      if (!has_point || report.point != point_index) continue;
       EXPECT_NEAR(report.force_on_a.norm(), weight * kPointPenalty * std::abs(report.gap),
                   1e-9 * kPointPenalty * std::abs(report.gap));
     }
@@ -187,25 +198,38 @@ void check_pair_derivatives(const std::string& element_type) {
     char text[96];
     std::snprintf(text, sizeof text, "residual %.2e tangent %.2e, %d line points, %d point",
                   errors.residual, errors.tangent, line_points, point_points);
-    ::testing::Test::RecordProperty(
-        "fd_errors_" + element_type + "_" + std::to_string(static_cast<int>(regime.angle_deg)),
-        text);
+    ::testing::Test::RecordProperty("fd_errors_" + formulation + "_" + element_type + "_" +
+                                        std::to_string(static_cast<int>(regime.angle_deg)),
+                                    text);
   }
 }
 
+const std::initializer_list<Regime> kAllAngleRegimes = {
+    {5.0, true, false}, {15.0, true, true}, {40.0, false, true}};
+
 TEST(AllAnglePairTest, ResidualAndTangentMatchFiniteDifferencesLinearElements) {
-  check_pair_derivatives("linear");
+  check_pair_derivatives("all_angle", "linear", kAllAngleRegimes);
 }
 
 TEST(AllAnglePairTest, ResidualAndTangentMatchFiniteDifferencesQuadraticElements) {
-  check_pair_derivatives("quadratic");
+  check_pair_derivatives("all_angle", "quadratic", kAllAngleRegimes);
+}
+
+// The two parts on their own: the line-to-line pair (segmentation, Gauss points, the
+// slave's reference length measure) and the point-to-point pair through their formulations.
+TEST(AllAnglePairTest, LineToLineAndPointToPointPairsMatchFiniteDifferences) {
+  for (const std::string element_type : {"linear", "quadratic"}) {
+    check_pair_derivatives("line_to_line", element_type, {{5.0, true, false}, {15.0, true, false}});
+    check_pair_derivatives("point_to_point", element_type,
+                           {{15.0, false, true}, {40.0, false, true}});
+  }
 }
 
 // Guards against a check that cannot fail: were ω (and the segmentation) to follow the
 // current configuration within the sub-step, the energy would gain the terms of ω'(φ) and
 // the residual would no longer be its gradient.
 TEST(AllAnglePairTest, WeightFollowingTheStateBreaksTheResidual) {
-  const Scene scene = crossing_scene(15.0, "linear");
+  const Scene scene = crossing_scene(15.0, "linear", "all_angle");
   PairEvaluator evaluate = base_evaluator(scene);
   evaluate.move_converged = true;
   const test_support::DerivativeErrors errors =
