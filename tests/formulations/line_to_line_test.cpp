@@ -3,7 +3,8 @@
 // curved centerlines, the segmentation at the master's end normal planes, residual and
 // tangent of a Gauss point against finite differences with the projection re-solved
 // (all four linear/quadratic combinations, both penalty laws, the regularized band
-// included), and the resultant of a uniformly pressed parallel overlap.
+// included), the same for a whole pair through the formulation (segmentation and all
+// Gauss points), and the resultant of a uniformly pressed parallel overlap.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "beams/gauss_legendre.hpp"
 #include "formulations/line_to_line/ltl_kernel.hpp"
 #include "tests/support/finite_difference.hpp"
+#include "tests/support/formulation_pair.hpp"
 
 namespace bc {
 namespace {
@@ -229,6 +231,28 @@ TEST(LtlPointKernelTest, UniformlyPressedParallelOverlapGivesTheLineLoadTimesLen
     }
     EXPECT_NEAR(resultant.z(), -kPenalty * kDepth * 1.4, 1e-9 * kPenalty * kDepth) << points;
     EXPECT_NEAR(resultant.x(), 0.0, 1e-9);
+  }
+}
+
+// The pair through the formulation (tests/support/formulation_pair.hpp): segmentation at
+// the master's end planes in the converged configuration, segments × Gauss points, the
+// slave's reference length measure, every projection re-solved from the chord at each
+// perturbed state, against finite differences of ½ Σ |f| |g| over the reported points.
+TEST(LtlContactTest, PairThroughTheFormulationMatchesFiniteDifferences) {
+  for (const char* element_type : {"linear", "quadratic"}) {
+    for (const double angle : {5.0, 15.0}) {
+      SCOPED_TRACE(testing::Message() << element_type << " at " << angle << "°");
+      test_support::CrossingPair pair;
+      pair.formulation = "line_to_line";
+      pair.angle_deg = angle;
+      pair.element_type = element_type;
+      const test_support::PairCheck check = test_support::check_formulation_pair(pair);
+      EXPECT_GE(check.reports.size(), 3u);
+      EXPECT_GT(check.smallest_gap, 1e-5) << "a point near its kink";
+      EXPECT_LT(check.errors.residual, 1e-6) << check.errors.worst_residual;
+      EXPECT_LT(check.errors.tangent, 1e-6) << check.errors.worst;
+      EXPECT_LT(check.errors.asymmetry, 1e-12);
+    }
   }
 }
 

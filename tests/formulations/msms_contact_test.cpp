@@ -1,7 +1,9 @@
 // MS-MS contact in the static solver (docs/formulation.md §4–§7): the analytic force of
 // two crossing cantilevers (7.4), sliding across element ends (no contact lost or
-// counted twice; (6.5)–(6.8)), commit/rollback of the per-pair history (§6), and bad
-// input to the factory. Scenes: benchmarks/scenes/validation/crossing_cantilevers_*.toml and
+// counted twice; (6.5)–(6.8)), commit/rollback of the per-pair history (§6), bad
+// input to the factory, and the residual and tangent of one pair through the formulation
+// against finite differences. Scenes:
+// benchmarks/scenes/validation/crossing_cantilevers_*.toml and
 // benchmarks/scenes/stress/sliding_across_elements.toml.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -24,6 +26,7 @@
 #include "formulations/registry.hpp"
 
 #include "tests/support/crossing_closed_form.hpp"
+#include "tests/support/formulation_pair.hpp"
 #include "tests/test_support.hpp"
 
 namespace bc {
@@ -604,6 +607,26 @@ TEST(ContactFactoryTest, RejectsNonPositivePenaltyAndUnknownFormulation) {
       make_contact_formulation(scene.model, scene.contact);
   ASSERT_NE(msms, nullptr);
   EXPECT_EQ(msms->name(), "msms");
+}
+
+// ---------------------------------------------------------------------------
+// 5. The pair through the formulation (tests/support/formulation_pair.hpp): every DOF
+// [u, α] of the two elements perturbed, c* re-solved from the chords at each perturbed
+// state, a superelliptic section (n = 2.5), against finite differences of ½ ε s².
+TEST(MsmsContactTest, PairThroughTheFormulationMatchesFiniteDifferences) {
+  for (const double angle : {40.0, 90.0}) {
+    SCOPED_TRACE(testing::Message() << angle << "°");
+    test_support::CrossingPair pair;
+    pair.formulation = "msms";
+    pair.angle_deg = angle;
+    pair.a = 0.06;
+    pair.n = 2.5;
+    const test_support::PairCheck check = test_support::check_formulation_pair(pair);
+    EXPECT_EQ(check.reports.size(), 1u);
+    EXPECT_LT(check.errors.residual, 1e-6) << check.errors.worst_residual;
+    EXPECT_LT(check.errors.tangent, 1e-6) << check.errors.worst;
+    EXPECT_LT(check.errors.asymmetry, 1e-10);
+  }
 }
 
 }  // namespace

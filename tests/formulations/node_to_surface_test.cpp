@@ -5,9 +5,9 @@
 // sampling; a new point deep inside a near-rectangle lands on the near face; residual
 // and tangent of the pair kernel against finite differences with the projections
 // re-solved at every perturbed state (and the tangent without the projection
-// sensitivity failing them); crossing cantilevers against the rigid limit of (7.4);
-// parallel beams pressed together; a contact sliding across element ends; registry
-// names, settings and their errors.
+// sensitivity failing them), and of a pair through the formulation; crossing
+// cantilevers against the rigid limit of (7.4); parallel beams pressed together; a
+// contact sliding across element ends; registry names, settings and their errors.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -32,6 +32,7 @@
 #include "formulations/registry.hpp"
 #include "tests/formulations/msms_test_support.hpp"
 #include "tests/support/finite_difference.hpp"
+#include "tests/support/formulation_pair.hpp"
 #include "tests/test_support.hpp"
 
 namespace bc {
@@ -831,6 +832,30 @@ TEST(NtsRegistryTest, BadSettingsAreRejectedWithTheirKey) {
   expect_settings_error("points_zta = 4\n", path + "points_zta", "did you mean 'points_zeta'?");
   EXPECT_NO_THROW(
       parse_scene(parallel_scene("node_to_surface", "zeta_rule = \"uniform\"\n"), "ok.toml"));
+}
+
+// The pair through the formulation (tests/support/formulation_pair.hpp): every DOF
+// [u, α] of the two elements perturbed, every slave point projected afresh at each
+// perturbed state (areas frozen at the converged configuration), against finite
+// differences of ½ ε_p dA |e|² = ½ |f| |g| per acting point.
+TEST(NtsContactTest, PairThroughTheFormulationMatchesFiniteDifferences) {
+  for (const double angle : {40.0, 90.0}) {
+    SCOPED_TRACE(testing::Message() << angle << "°");
+    test_support::CrossingPair pair;
+    pair.formulation = "node_to_surface";
+    pair.angle_deg = angle;
+    pair.a = 0.06;
+    pair.n = 2.5;
+    pair.overlap = 0.01;
+    pair.penalty = 1e10;
+    pair.table = "points_zeta = 64\npoints_theta = 32";
+    const test_support::PairCheck check = test_support::check_formulation_pair(pair);
+    EXPECT_GE(check.reports.size(), 3u);
+    EXPECT_GT(check.smallest_gap, 1e-5) << "a point near its kink";
+    EXPECT_LT(check.errors.residual, 1e-6) << check.errors.worst_residual;
+    EXPECT_LT(check.errors.tangent, 1e-6) << check.errors.worst;
+    EXPECT_LT(check.errors.asymmetry, 1e-12);
+  }
 }
 
 }  // namespace

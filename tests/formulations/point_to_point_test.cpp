@@ -2,8 +2,9 @@
 // closest points of straight and curved centerlines against closed forms and dense
 // sampling, near-parallel and outside-element classification, residual and tangent
 // against finite differences with the closest points re-solved at every perturbed
-// state (all four linear/quadratic combinations), and the cross-check with MS-MS:
-// straight circular elements with equal end rotations give the same gap and force.
+// state (all four linear/quadratic combinations; and through the formulation), and the
+// cross-check with MS-MS: straight circular elements with equal end rotations give the
+// same gap and force.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "formulations/point_to_point/ptp_pair_kernel.hpp"
 #include "tests/formulations/msms_test_support.hpp"
 #include "tests/support/finite_difference.hpp"
+#include "tests/support/formulation_pair.hpp"
 
 namespace bc {
 namespace {
@@ -260,6 +262,25 @@ TEST(PtpCrossCheckTest, MatchesMsmsOnStraightCircularElements) {
     ++compared;
   }
   EXPECT_EQ(compared, 100);
+}
+
+// The pair through the formulation (tests/support/formulation_pair.hpp), the closest
+// points re-solved from the chords at each perturbed state.
+TEST(PtpContactTest, PairThroughTheFormulationMatchesFiniteDifferences) {
+  for (const char* element_type : {"linear", "quadratic"}) {
+    for (const double angle : {15.0, 40.0, 90.0}) {
+      SCOPED_TRACE(testing::Message() << element_type << " at " << angle << "°");
+      test_support::CrossingPair pair;
+      pair.formulation = "point_to_point";
+      pair.angle_deg = angle;
+      pair.element_type = element_type;
+      const test_support::PairCheck check = test_support::check_formulation_pair(pair);
+      EXPECT_EQ(check.reports.size(), 1u);
+      EXPECT_LT(check.errors.residual, 1e-6) << check.errors.worst_residual;
+      EXPECT_LT(check.errors.tangent, 1e-6) << check.errors.worst;
+      EXPECT_LT(check.errors.asymmetry, 1e-12);
+    }
+  }
 }
 
 }  // namespace
