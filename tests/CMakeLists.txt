@@ -3,7 +3,8 @@
 # ctest labels:
 #   unit         kernels, readers and writers in-process (ctest -L unit: seconds)
 #   integration  the built programs run as a user runs them, the installed package
-#   benchmark    each micro-benchmark binary once, briefly, so it cannot rot
+#   benchmark    each micro-benchmark binary once, briefly, so it cannot rot, and the
+#                contact kernels' hot paths checked allocation-free
 #   style        clang-format over the tracked sources (when clang-format is found)
 find_package(GTest REQUIRED CONFIG)
 include(GoogleTest)
@@ -66,6 +67,14 @@ if(TARGET micro_benchmarks)
   add_test(NAME benchmark.micro_benchmarks_run
            COMMAND micro_benchmarks --benchmark_min_time=0.001)
   set_tests_properties(benchmark.micro_benchmarks_run PROPERTIES LABELS benchmark TIMEOUT 600)
+  # The contact kernels' timed loops allocate nothing (benchmarks/micro/summarize.py --check).
+  if(BEAMCONTACT_PYTHON)
+    add_test(NAME benchmark.contact_kernels_allocation_free
+             COMMAND ${BEAMCONTACT_PYTHON} ${PROJECT_SOURCE_DIR}/benchmarks/micro/summarize.py
+                     --check $<TARGET_FILE:micro_benchmarks>)
+    set_tests_properties(benchmark.contact_kernels_allocation_free
+                         PROPERTIES LABELS benchmark TIMEOUT 300)
+  endif()
 endif()
 
 find_program(BEAMCONTACT_CLANG_FORMAT NAMES clang-format clang-format-14)

@@ -48,22 +48,25 @@ AllAngleSettings read_all_angle_settings(const Model& model, const ContactSettin
   return all;
 }
 
-AllAngleContact::AllAngleContact(const Model& model, const ContactSettings& settings,
-                                 AllAngleSettings all, SettingsUsed used)
-    : ElementPairContact(model, settings),
-      settings_(std::move(all)),
-      used_(std::move(used)),
-      line_(model, settings_.line) {
+AllAnglePairEvaluator::AllAnglePairEvaluator(const Model& model, AllAngleSettings all)
+    : settings_(std::move(all)), line_(model, settings_.line) {
   for (const NamedSection& section : model.sections) {
     radius_of_section_.push_back(equivalent_radius(section.section, settings_.line.radius));
   }
-  used_.emplace_back("line_penalty_source", settings_.line.penalty.source);
+}
+
+AllAngleContact::AllAngleContact(const Model& model, const ContactSettings& settings,
+                                 AllAngleSettings all, SettingsUsed used)
+    : ElementPairContact(model, settings),
+      evaluator_(model, std::move(all)),
+      used_(std::move(used)) {
+  used_.emplace_back("line_penalty_source", evaluator_.settings().line.penalty.source);
   used_.emplace_back("weight", "fixed per sub-step from the crossing angle at its start");
 }
 
 template <int NA, int NB>
-double AllAngleContact::crossing_angle(const Model& model, const ModelState& state,
-                                       const CandidatePair& pair) const {
+double AllAnglePairEvaluator::crossing_angle(const Model& model, const ModelState& state,
+                                             const CandidatePair& pair) const {
   const Centerline<NA> a =
       element_centerline<NA>(model, state, pair.element_a, Configuration::converged);
   const Centerline<NB> b =
@@ -84,10 +87,11 @@ double AllAngleContact::crossing_angle(const Model& model, const ModelState& sta
 }
 
 template <int NA, int NB>
-void AllAngleContact::evaluate_point_part(const Model& model, const ModelState& state,
-                                          const CandidatePair& pair,
-                                          const std::vector<ContactPointHistory>& previous,
-                                          bool with_tangent, double scale, PairEvaluation& out) {
+void AllAnglePairEvaluator::evaluate_point_part(const Model& model, const ModelState& state,
+                                                const CandidatePair& pair,
+                                                const std::vector<ContactPointHistory>& previous,
+                                                bool with_tangent, double scale,
+                                                PairEvaluation& out) const {
   const int point = line_.point_capacity();
   const double radius_a =
       radius_of_section_[model.beams[model.elements[pair.element_a].beam].section];
@@ -100,12 +104,13 @@ void AllAngleContact::evaluate_point_part(const Model& model, const ModelState& 
                                    point, out);
 }
 
-void AllAngleContact::evaluate_pair(const Model& model, const ModelState& state,
-                                    const CandidatePair& pair,
-                                    const std::vector<ContactPointHistory>& previous,
-                                    bool with_tangent, PairEvaluation& out) {
-  out.dof_count = displacement_dofs(model, pair.element_a, out.dofs, 0);
-  out.dof_count += displacement_dofs(model, pair.element_b, out.dofs, out.dof_count);
+void AllAnglePairEvaluator::evaluate(const Model& model, const ModelState& state,
+                                     const CandidatePair& pair,
+                                     const std::vector<ContactPointHistory>& previous,
+                                     bool with_tangent, PairEvaluation& out) const {
+  out.dof_count = ElementPairContact::displacement_dofs(model, pair.element_a, out.dofs, 0);
+  out.dof_count +=
+      ElementPairContact::displacement_dofs(model, pair.element_b, out.dofs, out.dof_count);
   out.histories.assign(line_.point_capacity() + 1, ContactPointHistory{});
   with_node_counts(
       model.elements[pair.element_a].type, model.elements[pair.element_b].type,
@@ -121,6 +126,13 @@ void AllAngleContact::evaluate_pair(const Model& model, const ModelState& state,
           evaluate_point_part<NA, NB>(model, state, pair, previous, with_tangent, weight, out);
         }
       });
+}
+
+void AllAngleContact::evaluate_pair(const Model& model, const ModelState& state,
+                                    const CandidatePair& pair,
+                                    const std::vector<ContactPointHistory>& previous,
+                                    bool with_tangent, PairEvaluation& out) {
+  evaluator_.evaluate(model, state, pair, previous, with_tangent, out);
 }
 
 std::optional<ContactPointHistory> AllAngleContact::transfer_history(

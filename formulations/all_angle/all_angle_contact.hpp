@@ -37,6 +37,36 @@ AllAngleSettings read_all_angle_settings(const Model& model, const ContactSettin
 /// The blend weight ω(φ) of (10.12).
 double all_angle_weight(double angle, double line_angle, double point_angle);
 
+/// The all-angle evaluation of one element pair (the weight from the crossing angle in the
+/// converged configuration, then the line part and the point part), shared by
+/// AllAngleContact and the micro-benchmarks (benchmarks/micro/).
+class AllAnglePairEvaluator {
+ public:
+  AllAnglePairEvaluator(const Model& model, AllAngleSettings all);
+  const AllAngleSettings& settings() const { return settings_; }
+  /// Points a pair can have: the line part's Gauss points, then the point-to-point point.
+  int point_capacity() const { return line_.point_capacity() + 1; }
+
+  /// Evaluate one candidate pair into `out` (its DOFs, histories and contributions), as
+  /// ElementPairContact::evaluate_pair.
+  void evaluate(const Model& model, const ModelState& state, const CandidatePair& pair,
+                const std::vector<ContactPointHistory>& previous, bool with_tangent,
+                PairEvaluation& out) const;
+
+ private:
+  template <int NA, int NB>
+  void evaluate_point_part(const Model& model, const ModelState& state, const CandidatePair& pair,
+                           const std::vector<ContactPointHistory>& previous, bool with_tangent,
+                           double scale, PairEvaluation& out) const;
+  template <int NA, int NB>
+  double crossing_angle(const Model& model, const ModelState& state,
+                        const CandidatePair& pair) const;
+
+  AllAngleSettings settings_;
+  LineToLineIntegrator line_;
+  std::vector<double> radius_of_section_;
+};
+
 class AllAngleContact final : public ElementPairContact {
  public:
   AllAngleContact(const Model& model, const ContactSettings& settings, AllAngleSettings all,
@@ -52,18 +82,8 @@ class AllAngleContact final : public ElementPairContact {
                                                       int side_b, bool swapped) const override;
 
  private:
-  template <int NA, int NB>
-  void evaluate_point_part(const Model& model, const ModelState& state, const CandidatePair& pair,
-                           const std::vector<ContactPointHistory>& previous, bool with_tangent,
-                           double scale, PairEvaluation& out);
-  template <int NA, int NB>
-  double crossing_angle(const Model& model, const ModelState& state,
-                        const CandidatePair& pair) const;
-
-  AllAngleSettings settings_;
+  AllAnglePairEvaluator evaluator_;
   SettingsUsed used_;
-  LineToLineIntegrator line_;
-  std::vector<double> radius_of_section_;
 };
 
 /// The registry entry of all_angle (formulations/registry.cpp).

@@ -203,19 +203,24 @@ void ltl_point_kernel(const Centerline<NS>& slave, const Centerline<NM>& master,
   out.force_on_slave = -weight * d_phi * n;
   if (!with_tangent) return;
 
-  const Mat3 projector = Mat3::Identity() - n * n.transpose();
+  // (I − n nᵀ)/ρ formed once and h_ηd/h_ηη divided once: dividing every entry of the
+  // 12×12 products below would cost more than the products. Coefficient-based products:
+  // at these fixed sizes Eigen's default (blocked GEMM with packing) costs more than the
+  // arithmetic.
+  const Mat3 projector = (Mat3::Identity() - n * n.transpose()) / rho;
   const Eigen::Matrix<double, 3, kDofs> projected_jr = projector * jr;
   const Vec3& tm = p.master.tangent;
-  Eigen::Matrix<double, 1, kDofs> h_ed = -tm.transpose() * projected_jr / rho;
+  Eigen::Matrix<double, 1, kDofs> h_ed = -tm.transpose() * projected_jr;
   for (int j = 0; j < NM; ++j) {
     h_ed.template segment<3>(3 * (NS + j)) -= p.master.shape.derivative[j] * n.transpose();
   }
-  const double h_ee = tm.dot(projector * tm) / rho - n.dot(p.master.curvature);
+  const double h_ee = tm.dot(projector * tm) - n.dot(p.master.curvature);
   // h_ηη > 0 at a converged projection (a minimum of the distance); zero only for a
   // point at the master's centre of curvature, which the gap test excludes (ρ < R_m).
-  const Eigen::Matrix<double, kDofs, kDofs> h_dd = jr.transpose() * projected_jr / rho;
-  out.tangent =
-      weight * (dd_phi * g_d * g_d.transpose() + d_phi * (h_dd - h_ed.transpose() * h_ed / h_ee));
+  const Eigen::Matrix<double, 1, kDofs> h_ed_over_h_ee = h_ed / h_ee;
+  const Eigen::Matrix<double, kDofs, kDofs> h_dd = jr.transpose().lazyProduct(projected_jr);
+  out.tangent = weight * (dd_phi * g_d * g_d.transpose() +
+                          d_phi * (h_dd - h_ed.transpose() * h_ed_over_h_ee));
   out.tangent = 0.5 * (out.tangent + out.tangent.transpose()).eval();
 }
 

@@ -41,24 +41,33 @@ void ptp_pair_kernel(const Centerline<NA>& a, const Centerline<NB>& b, double ra
   if (!with_tangent) return;
 
   // 3. Second derivatives of h = ρ (9.9) and the sensitivity term.
-  const Mat3 projector = Mat3::Identity() - n * n.transpose();
+  // (I − n nᵀ)/ρ formed once: dividing every entry of the products below by ρ would cost
+  // more than the products. Coefficient-based products: at these fixed sizes Eigen's
+  // default (blocked GEMM with packing) costs more than the arithmetic.
+  const Mat3 projector = (Mat3::Identity() - n * n.transpose()) / rho;
   Eigen::Matrix<double, 3, 2> r_c;
   r_c.col(0) = local.a.tangent;
   r_c.col(1) = -local.b.tangent;
   const Eigen::Matrix<double, 3, kDofs> projected_jr = projector * jr;
-  const Eigen::Matrix<double, kDofs, kDofs> h_dd = jr.transpose() * projected_jr / rho;
-  Eigen::Matrix<double, 2, kDofs> h_cd = r_c.transpose() * projected_jr / rho;
+  const Eigen::Matrix<double, kDofs, kDofs> h_dd = jr.transpose().lazyProduct(projected_jr);
+  Eigen::Matrix<double, 2, kDofs> h_cd = r_c.transpose() * projected_jr;
   for (int i = 0; i < NA; ++i) {
     h_cd.template block<1, 3>(0, 3 * i) += local.a.shape.derivative[i] * n.transpose();
   }
   for (int j = 0; j < NB; ++j) {
     h_cd.template block<1, 3>(1, 3 * (NA + j)) -= local.b.shape.derivative[j] * n.transpose();
   }
-  Eigen::Matrix2d h_cc = r_c.transpose() * projector * r_c / rho;
+  Eigen::Matrix2d h_cc = r_c.transpose() * projector * r_c;
   h_cc(0, 0) += n.dot(local.a.curvature);
   h_cc(1, 1) -= n.dot(local.b.curvature);
-  const Eigen::Matrix<double, 2, kDofs> sensitivity = h_cc.fullPivLu().solve(h_cd);
-  out.tangent = penalty * (g_d * g_d.transpose() + g * (h_dd - h_cd.transpose() * sensitivity));
+  // h_cc⁻¹ in closed form: det h_cc ≈ |x_A,ξ × x_B,η|²/ρ² at an active point, bounded away
+  // from 0 by the near-parallel test (9.4).
+  Eigen::Matrix2d h_cc_inverse;
+  h_cc_inverse << h_cc(1, 1), -h_cc(0, 1), -h_cc(1, 0), h_cc(0, 0);
+  h_cc_inverse /= h_cc(0, 0) * h_cc(1, 1) - h_cc(0, 1) * h_cc(1, 0);
+  const Eigen::Matrix<double, 2, kDofs> sensitivity = h_cc_inverse.lazyProduct(h_cd);
+  out.tangent =
+      penalty * (g_d * g_d.transpose() + g * (h_dd - h_cd.transpose().lazyProduct(sensitivity)));
   out.tangent = 0.5 * (out.tangent + out.tangent.transpose()).eval();
 }
 
