@@ -72,11 +72,13 @@ void BM_BroadPhaseUpdateWeave(benchmark::State& bench) {
   const ModelState rest = initial_state(model);
   const ModelState perturbed = perturbed_state(model, rest);
   bool use_perturbed = false;
+  const AllocationProbe probe;
   for (auto _ : bench) {
     broad_phase.update(model, use_perturbed ? perturbed : rest);
     benchmark::DoNotOptimize(broad_phase.candidates().data());
     use_perturbed = !use_perturbed;
   }
+  probe.report(bench);
   bench.counters["elements"] = static_cast<double>(model.elements.size());
   bench.counters["candidates"] = static_cast<double>(broad_phase.candidates().size());
 }
@@ -92,7 +94,9 @@ void BM_BroadPhaseMovedBeyondMargin(benchmark::State& bench) {
   const Model model = woven_fibres(fibres);
   const BroadPhase broad_phase(model, 0.02);
   const ModelState rest = initial_state(model);
+  const AllocationProbe probe;
   for (auto _ : bench) benchmark::DoNotOptimize(broad_phase.moved_beyond_margin(model, rest));
+  probe.report(bench);
   bench.counters["nodes"] = static_cast<double>(model.nodes.size());
 }
 BENCHMARK(BM_BroadPhaseMovedBeyondMargin)->Arg(4)->Arg(32)->Unit(benchmark::kMicrosecond);

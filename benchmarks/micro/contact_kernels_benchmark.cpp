@@ -321,11 +321,13 @@ BENCHMARK(BM_MsmsLocalSolveWarm);
 void BM_SuperellipsePoint(benchmark::State& state) {
   const SuperellipseSection section(0.15, 0.1, 2.5);
   double theta = 0.3;
+  const AllocationProbe probe;
   for (auto _ : state) {
     SectionPoint p = section.point(theta);
     benchmark::DoNotOptimize(p.c.data());
     theta += 1e-9;
   }
+  probe.report(state);
 }
 BENCHMARK(BM_SuperellipsePoint);
 
