@@ -30,7 +30,8 @@ constexpr double kOutsideSlack = 1e-3;    // |ζ| > 1 + zeta_tolerance + this: a
 constexpr int kMaxOutsideIterations = 8;  // consecutive minimization iterates outside: stop
 constexpr double kArmijo = 1e-4;
 constexpr int kMaxBacktracks = 40;
-constexpr double kAntiParallel = 1e-6;  // n_A·n_B ≤ −1 + this: normals anti-parallel
+constexpr double kAntiParallel = 1e-6;    // n_A·n_B ≤ −1 + this: normals anti-parallel
+constexpr double kCrossingChords = 1e-6;  // |ĥ_A × ĥ_B| above this: chords cross (4.15')
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 enum class PhaseOutcome { converged, intersection, escaped, failed };
@@ -92,6 +93,13 @@ Vec4 bounded_step(const Vec4& step) {
 
 double objective(const Context& ctx, const Vec4& c) {
   return 0.5 * (ctx.a.position(c[0], c[1]) - ctx.b.position(c[2], c[3])).squaredNorm();
+}
+
+// Round-off level of f = ½|g|² (and of its decrease along a step): 8 ε (|g| (|Γ_A| +
+// |Γ_B|) + f), the noise floor of the line search (4.10).
+double objective_noise(const MsmsLocalEvaluation& ev) {
+  return 8.0 * kEps *
+         (ev.g.norm() * (ev.a.position.norm() + ev.b.position.norm()) + 0.5 * ev.g.squaredNorm());
 }
 
 bool intersecting(const Context& ctx, const MsmsLocalEvaluation& ev) {
@@ -185,10 +193,14 @@ PhaseOutcome minimize_distance(const Context& ctx, Vec4& c, int& iterations,
     const Vec4 step = bounded_step(d.cwiseProduct(step_scaled));
     const double f0 = 0.5 * ev.g.squaredNorm();
     const double slope = ev.residual.dot(step);
+    // Round-off of f = ½|g|² from surface points of size |Γ|: about |g| ε |Γ| (4.10).
+    const double f_noise = objective_noise(ev);
     double t = 1.0;
-    bool accepted = false;
-    for (int k = 0; k < kMaxBacktracks; ++k, t *= 0.5) {
-      if (objective(ctx, c + t * step) <= f0 + kArmijo * t * slope + 8.0 * kEps * f0) {
+    // Next to the minimum the predicted decrease is below the round-off of f and a
+    // line search would only follow noise: take the Newton step.
+    bool accepted = positive_definite && -slope <= f_noise;
+    for (int k = 0; !accepted && k < kMaxBacktracks; ++k, t *= 0.5) {
+      if (objective(ctx, c + t * step) <= f0 + kArmijo * t * slope + f_noise) {
         accepted = true;
         break;
       }
@@ -267,14 +279,21 @@ PhaseOutcome solve_normal_alignment(const Context& ctx, Vec4& c, int& iterations
     if (escaped(c)) return PhaseOutcome::escaped;
     const Vec4 step = bounded_step(-jacobian.fullPivLu().solve(e));
     if (!step.allFinite()) return PhaseOutcome::failed;
+    // Round-off of the merit function: |S e| ε (ℓ + |Γ_A| + |Γ_B|) (4.14); when the
+    // predicted decrease 2·merit is below it, the Newton step is taken as it is.
+    const double noise =
+        8.0 * kEps *
+        (std::sqrt(2.0 * merit) * (ctx.section_size + ctx.a.position(c[0], c[1]).norm() +
+                                   ctx.b.position(c[2], c[3]).norm()) +
+         merit);
     double t = 1.0;
-    bool accepted = false;
+    bool accepted = 2.0 * merit <= noise;
     Vec4 e_trial;
     Mat4 j_trial;
-    for (int k = 0; k < kMaxBacktracks; ++k, t *= 0.5) {
+    for (int k = 0; !accepted && k < kMaxBacktracks; ++k, t *= 0.5) {
       msms_normal_alignment_system(ctx.a, ctx.b, c + t * step, e_trial, j_trial);
       const double trial = 0.5 * scaling.cwiseProduct(e_trial).squaredNorm();
-      if (std::isfinite(trial) && trial <= merit * (1.0 - 2.0 * kArmijo * t) + 8.0 * kEps * merit) {
+      if (std::isfinite(trial) && trial <= merit * (1.0 - 2.0 * kArmijo * t) + noise) {
         accepted = true;
         break;
       }
@@ -324,17 +343,21 @@ void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
                           std::isfinite(out.near_parallel_measure);
   const bool tiny_gap = intersecting(ctx, ev);
   const bool anti_parallel = out.normal_a.dot(out.normal_b) <= -1.0 + kAntiParallel;
-  const bool converged =
+  const bool phase_converged =
       outcome == PhaseOutcome::converged || outcome == PhaseOutcome::intersection;
   const double zeta_limit = 1.0 + ctx.options.zeta_tolerance;
   const bool inside = std::abs(out.c[0]) <= zeta_limit && std::abs(out.c[2]) <= zeta_limit;
   const bool opposed = out.normal_a.dot(out.normal_b) < 0.0;
-  out.residual_converged = all_finite && converged && residual_converged(ctx, ev);
+  // (4.7) checked at the returned point itself, whatever the phase reported; a
+  // tangential touch (|g| ≤ τ_int ℓ with anti-parallel normals) has r = Gᵀg of that size.
+  out.residual_converged = all_finite && residual_converged(ctx, ev);
+  const bool converged =
+      phase_converged && (out.residual_converged || (all_finite && tiny_gap && anti_parallel));
   if (!all_finite) {
     out.status = LocalStatus::not_converged;
   } else if (outcome == PhaseOutcome::escaped || !inside) {
     out.status = LocalStatus::outside_element;
-  } else if (converged && tiny_gap && !anti_parallel) {
+  } else if (phase_converged && tiny_gap && !anti_parallel) {
     out.status = LocalStatus::intersection_root;
   } else if (!tiny_gap && out.near_parallel_measure <= ctx.options.near_parallel_tolerance) {
     out.status = LocalStatus::near_parallel;
