@@ -482,19 +482,18 @@ double support_angle(const SuperellipseSection& section, double dx, double dy) {
 }  // namespace
 
 Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b) {
-  const Vec3 mid_a = 0.5 * (a.position[0] + a.position[1]);
   const Vec3 half_a = 0.5 * (a.position[1] - a.position[0]);
-  const Vec3 mid_b = 0.5 * (b.position[0] + b.position[1]);
   const Vec3 half_b = 0.5 * (b.position[1] - b.position[0]);
   const double aa = half_a.squaredNorm();
   const double bb = half_b.squaredNorm();
   const Eigen::Vector2d st =
       chord_closest_parameters(a.position[0], a.position[1], b.position[0], b.position[1]);
-  const double s = st[0];
-  const double t = st[1];
-  const Vec3 point_a = mid_a + s * half_a;
-  const Vec3 point_b = mid_b + t * half_b;
-  Vec3 direction = point_b - point_a;
+  double s = st[0];
+  double t = st[1];
+  const auto chord_point = [](const ElementSurfaceNodes& nodes, double zeta) {
+    return 0.5 * (1.0 - zeta) * nodes.position[0] + 0.5 * (1.0 + zeta) * nodes.position[1];
+  };
+  Vec3 direction = chord_point(b, t) - chord_point(a, s);
   const double size = std::max({a.section->a(), a.section->b(), b.section->a(), b.section->b()});
   if (direction.norm() <= 1e-9 * size) {
     direction = half_a.cross(half_b);
@@ -504,13 +503,36 @@ Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSu
   }
   const BeamSurface surface_a(a);
   const BeamSurface surface_b(b);
-  const Mat3 frame_a = surface_a.interpolated_frame(s);
-  const Mat3 frame_b = surface_b.interpolated_frame(t);
-  const double theta_a =
-      support_angle(*a.section, frame_a.col(0).dot(direction), frame_a.col(1).dot(direction));
-  const double theta_b =
-      support_angle(*b.section, -frame_b.col(0).dot(direction), -frame_b.col(1).dot(direction));
-  return Eigen::Vector4d(s, theta_a, t, theta_b);
+  const auto angles = [&](double zeta_a, double zeta_b, const Vec3& v) {
+    const Mat3 frame_a = surface_a.interpolated_frame(zeta_a);
+    const Mat3 frame_b = surface_b.interpolated_frame(zeta_b);
+    return Eigen::Vector2d(
+        support_angle(*a.section, frame_a.col(0).dot(v), frame_a.col(1).dot(v)),
+        support_angle(*b.section, -frame_b.col(0).dot(v), -frame_b.col(1).dot(v)));
+  };
+  Eigen::Vector2d theta = angles(s, t, direction);
+  // Crossing chords (4.15'): the contact normal is ±m, m = h_A × h_B, on the side of B's
+  // chord; the points are the closest points of the chords shifted by the section
+  // points facing along ±m, which for straight untwisted elements is the exact
+  // solution (the support points are not on the common perpendicular of the axes, and
+  // at small crossing angles that shift moves the point far along the axes).
+  const Vec3 m = half_a.cross(half_b);
+  if (m.squaredNorm() > kCrossingChords * kCrossingChords * aa * bb) {
+    const double side = m.dot(direction);
+    const Vec3 normal = (side < 0.0 ? -1.0 : 1.0) * m.normalized();
+    for (int pass = 0; pass < 2; ++pass) {
+      theta = angles(s, t, normal);
+      const Vec3 offset_a = surface_a.position(s, theta[0]) - chord_point(a, s);
+      const Vec3 offset_b = surface_b.position(t, theta[1]) - chord_point(b, t);
+      const Eigen::Vector2d shifted =
+          chord_closest_parameters(a.position[0] + offset_a, a.position[1] + offset_a,
+                                   b.position[0] + offset_b, b.position[1] + offset_b);
+      s = shifted[0];
+      t = shifted[1];
+    }
+    theta = angles(s, t, normal);
+  }
+  return Eigen::Vector4d(s, theta[0], t, theta[1]);
 }
 
 MsmsLocalSolution solve_msms_local_problem(const ElementSurfaceNodes& a,
