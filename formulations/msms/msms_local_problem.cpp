@@ -555,12 +555,23 @@ MsmsLocalSolution internal::solve_msms_local_problem(const BeamSurface& a, const
   int iterations = 0;
   const bool stale_start =
       !was_penetrating && beyond(start, 1.0 + options.zeta_tolerance + kOutsideMargin);
-  const Vec4 first = wrapped(stale_start ? msms_initial_guess(a.nodes(), b.nodes()) : start);
+  const Vec4 guess = wrapped(msms_initial_guess(a.nodes(), b.nodes()));
+  const Vec4 first = stale_start ? guess : wrapped(start);
+  const bool first_is_guess = (guess - first).cwiseAbs().maxCoeff() <= 1e-12;
   Vec4 c = first;
-  const PhaseOutcome outcome =
-      was_penetrating ? newton_on_residual(ctx, c, iterations, options.max_iterations, ev)
-                      : minimize_distance(ctx, c, iterations, ev);
-  if (outcome == PhaseOutcome::escaped) {
+  PhaseOutcome outcome = was_penetrating
+                             ? newton_on_residual(ctx, c, iterations, options.max_iterations, ev)
+                             : minimize_distance(ctx, c, iterations, ev);
+  // A minimization from a history start that leaves the element is repeated once from
+  // the chord guess (4.15'): at small crossing angles a step from a nearby start can
+  // run far along the axes although the point is inside.
+  if (outcome == PhaseOutcome::escaped && !was_penetrating && !first_is_guess) {
+    c = guess;
+    outcome = minimize_distance(ctx, c, iterations, ev);
+  }
+  // A minimization that leaves the element ends there (phase 1 item 6); a
+  // continuation that does (phase 2) falls back on the search from scratch (phase 3).
+  if (outcome == PhaseOutcome::escaped && !was_penetrating) {
     classify(ctx, c, ev, outcome, out);
     out.iterations = iterations;
     return out;
@@ -573,8 +584,8 @@ MsmsLocalSolution internal::solve_msms_local_problem(const BeamSurface& a, const
     return out;
   }
   if (outcome == PhaseOutcome::intersection || was_penetrating) {
-    const Vec4 starts[2] = {first, wrapped(msms_initial_guess(a.nodes(), b.nodes()))};
-    const int start_count = (starts[1] - first).cwiseAbs().maxCoeff() > 1e-12 ? 2 : 1;
+    const Vec4 starts[2] = {first, guess};
+    const int start_count = first_is_guess ? 1 : 2;
     if (saddle_search_from_scratch(ctx, starts, start_count, out, iterations, ev)) {
       out.iterations = iterations;
       return out;
