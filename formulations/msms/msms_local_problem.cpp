@@ -6,8 +6,10 @@
 #include "formulations/search/centerline.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace bc {
 
@@ -31,6 +33,7 @@ constexpr int kMaxOutsideIterations = 8;  // consecutive minimization iterates o
 constexpr double kArmijo = 1e-4;
 constexpr int kMaxBacktracks = 40;
 constexpr double kAntiParallel = 1e-6;    // n_A·n_B ≤ −1 + this: normals anti-parallel
+constexpr double kSingularStep = 1e-10;   // σ/σ_max below this: a singular direction (4.9')
 constexpr double kCrossingChords = 1e-6;  // |ĥ_A × ĥ_B| above this: chords cross (4.15')
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
@@ -83,6 +86,15 @@ bool beyond(const Vec4& c, double limit) {
   return std::abs(c[0]) > limit || std::abs(c[2]) > limit;
 }
 
+// Minimum-norm solution of M x = y, dropping the singular directions of M with
+// σ ≤ 10⁻¹⁰ σ_max (4.9'): for parallel axes the axial shift (and, in (4.12), the first
+// row) is exactly singular, and a plain LU solve turns its round-off into a step.
+Vec4 minimum_norm_solve(const Mat4& m, const Vec4& y) {
+  Eigen::JacobiSVD<Mat4> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  svd.setThreshold(kSingularStep);
+  return svd.solve(y);
+}
+
 // Scale a step so that |Δζ| ≤ 0.5 and |Δθ| ≤ 0.5 rad (direction kept).
 Vec4 bounded_step(const Vec4& step) {
   const double zeta_ratio = std::max(std::abs(step[0]), std::abs(step[2])) / kMaxZetaStep;
@@ -106,11 +118,12 @@ bool intersecting(const Context& ctx, const MsmsLocalEvaluation& ev) {
   return ev.g.norm() <= ctx.options.intersection_tolerance * ctx.section_size;
 }
 
-// Penetration plausibility: is `point` inside A's section plane cut at ζ? The local
-// coordinates l = Q_A(ζ)⁻¹ (point − x_A(ζ)) must satisfy |l1/a|ⁿ + |l2/b|ⁿ < 1.
-// A critical point with s < 0 is a penetration only if Γ_B is inside A there; the
-// far-side critical points (A's back against B's back, also with s < 0 and
-// anti-parallel normals) fail this test.
+// Penetration plausibility: is `point` inside the section of `surface` cut at ζ? The
+// local coordinates l = Q(ζ)⁻¹ (point − x(ζ)) must satisfy |l1/a|ⁿ + |l2/b|ⁿ < 1.
+// A critical point with s < 0 is a penetration only if Γ_B is inside A or Γ_A inside B
+// there (4.11); the far-side critical points (A's back against B's back, also with
+// s < 0 and anti-parallel normals) fail both. One point suffices: where B goes through
+// A (elongated sections), B's deepest point lies beyond A's far side.
 bool inside_section(const BeamSurface& surface, double zeta, const Vec3& point) {
   const Vec3 local =
       surface.interpolated_frame(zeta).partialPivLu().solve(point - surface.axis_point(zeta));
@@ -123,7 +136,7 @@ bool inside_section(const BeamSurface& surface, double zeta, const Vec3& point) 
 bool is_penetrating_contact(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev) {
   const Vec3 normal_a = BeamSurface::outward_normal(ev.a);
   return -ev.g.dot(normal_a) < 0.0 && normal_a.dot(BeamSurface::outward_normal(ev.b)) < 0.0 &&
-         inside_section(ctx.a, c[0], ev.b.position);
+         (inside_section(ctx.a, c[0], ev.b.position) || inside_section(ctx.b, c[2], ev.a.position));
 }
 
 // Move from a saddle of f along the physical direction `direction` (either sign),
@@ -241,7 +254,7 @@ PhaseOutcome newton_on_residual(const Context& ctx, Vec4& c, int& iterations, in
     if (escaped(c)) return PhaseOutcome::escaped;
     const Vec4 d = column_scaling(ev);
     const Mat4 hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
-    const Vec4 step_scaled = -hs.fullPivLu().solve(d.cwiseProduct(ev.residual));
+    const Vec4 step_scaled = -minimum_norm_solve(hs, d.cwiseProduct(ev.residual));
     if (!step_scaled.allFinite()) return PhaseOutcome::failed;
     const Vec4 next = wrapped(c + bounded_step(d.cwiseProduct(step_scaled)));
     const bool leaving = leaving_element(ctx.options, c, next);
@@ -277,7 +290,8 @@ PhaseOutcome solve_normal_alignment(const Context& ctx, Vec4& c, int& iterations
     }
     if (it >= ctx.options.max_iterations) return PhaseOutcome::failed;
     if (escaped(c)) return PhaseOutcome::escaped;
-    const Vec4 step = bounded_step(-jacobian.fullPivLu().solve(e));
+    const Vec4 step =
+        bounded_step(-minimum_norm_solve(scaling.asDiagonal() * jacobian, scaling.cwiseProduct(e)));
     if (!step.allFinite()) return PhaseOutcome::failed;
     // Round-off of the merit function: |S e| ε (ℓ + |Γ_A| + |Γ_B|) (4.14); when the
     // predicted decrease 2·merit is below it, the Newton step is taken as it is.
@@ -348,16 +362,16 @@ void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
   const double zeta_limit = 1.0 + ctx.options.zeta_tolerance;
   const bool inside = std::abs(out.c[0]) <= zeta_limit && std::abs(out.c[2]) <= zeta_limit;
   const bool opposed = out.normal_a.dot(out.normal_b) < 0.0;
-  // (4.7) checked at the returned point itself, whatever the phase reported; a
-  // tangential touch (|g| ≤ τ_int ℓ with anti-parallel normals) has r = Gᵀg of that size.
+  // (4.7) checked at the returned point itself, whatever the phase reported. A point
+  // with |g| ≤ τ_int ℓ that does not satisfy it is on (or next to) an intersection
+  // curve, also when its normals happen to be nearly anti-parallel (shallow overlap).
   out.residual_converged = all_finite && residual_converged(ctx, ev);
-  const bool converged =
-      phase_converged && (out.residual_converged || (all_finite && tiny_gap && anti_parallel));
+  const bool converged = phase_converged && out.residual_converged;
   if (!all_finite) {
     out.status = LocalStatus::not_converged;
   } else if (outcome == PhaseOutcome::escaped || !inside) {
     out.status = LocalStatus::outside_element;
-  } else if (phase_converged && tiny_gap && !anti_parallel) {
+  } else if (phase_converged && tiny_gap && (!anti_parallel || !out.residual_converged)) {
     out.status = LocalStatus::intersection_root;
   } else if (!tiny_gap && out.near_parallel_measure <= ctx.options.near_parallel_tolerance) {
     out.status = LocalStatus::near_parallel;
@@ -373,22 +387,45 @@ void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
                     (out.status == LocalStatus::near_parallel && out.residual_converged));
 }
 
-// Step 2b from a list of starts, each polished by Newton on r. Returns true and
-// fills `out` when a root off the intersection curve (or a tangential touch) is found.
+// Step 2b from a list of starts: the normal-alignment system from each start (if it
+// fails there, Newton on r from the same start), the root polished by Newton on r. A
+// root off the intersection curve (or a tangential touch) that passes (4.11) when
+// s < 0 is a candidate; the first one is returned, or, with `best_of_all` (parallel
+// chords, (4.15'')), the candidate with the largest s over all starts. Returns false
+// if there is none; `out` and `ev` then hold no meaning.
 bool saddle_search_from_scratch(const Context& ctx, const Vec4* starts, int start_count,
-                                MsmsLocalSolution& out, int& iterations, MsmsLocalEvaluation& ev) {
+                                bool best_of_all, MsmsLocalSolution& out, int& iterations,
+                                MsmsLocalEvaluation& ev) {
+  bool found = false;
+  MsmsLocalSolution candidate;
+  MsmsLocalEvaluation candidate_ev;
   for (int k = 0; k < start_count; ++k) {
     Vec4 c = starts[k];
-    if (solve_normal_alignment(ctx, c, iterations) != PhaseOutcome::converged) continue;
-    Vec4 polished = c;
-    const PhaseOutcome polish = newton_on_residual(ctx, polished, iterations, 10, ev);
+    PhaseOutcome polish = PhaseOutcome::failed;
+    if (solve_normal_alignment(ctx, c, iterations) == PhaseOutcome::converged) {
+      polish = newton_on_residual(ctx, c, iterations, 10, candidate_ev);
+    }
+    if (polish != PhaseOutcome::converged && polish != PhaseOutcome::intersection) {
+      c = starts[k];
+      polish = newton_on_residual(ctx, c, iterations, ctx.options.max_iterations, candidate_ev);
+    }
     if (polish != PhaseOutcome::converged && polish != PhaseOutcome::intersection) continue;
-    classify(ctx, polished, ev, polish, out);
-    if (out.status == LocalStatus::intersection_root) continue;
-    if (out.gap < 0.0 && !is_penetrating_contact(ctx, polished, ev)) continue;
-    return true;
+    classify(ctx, c, candidate_ev, polish, candidate);
+    if (candidate.status == LocalStatus::intersection_root || !candidate.residual_converged ||
+        (intersecting(ctx, candidate_ev) &&
+         candidate.normal_a.dot(candidate.normal_b) > -1.0 + kAntiParallel)) {
+      continue;
+    }
+    if (best_of_all && !(candidate.normal_a.dot(candidate.normal_b) < 0.0)) continue;
+    if (candidate.gap < 0.0 && !is_penetrating_contact(ctx, c, candidate_ev)) continue;
+    if (!found || candidate.gap > out.gap) {
+      out = candidate;
+      ev = candidate_ev;
+      found = true;
+    }
+    if (!best_of_all) return true;
   }
-  return false;
+  return found;
 }
 
 }  // namespace
@@ -479,6 +516,14 @@ double support_angle(const SuperellipseSection& section, double dx, double dy) {
   return wrap_angle(std::atan2(y, x));
 }
 
+// The chords are parallel for (4.15'): |h_A × h_B| ≤ kCrossingChords |h_A| |h_B|.
+bool parallel_chords(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b) {
+  const Vec3 half_a = 0.5 * (a.position[1] - a.position[0]);
+  const Vec3 half_b = 0.5 * (b.position[1] - b.position[0]);
+  return half_a.cross(half_b).squaredNorm() <=
+         kCrossingChords * kCrossingChords * half_a.squaredNorm() * half_b.squaredNorm();
+}
+
 }  // namespace
 
 Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b) {
@@ -517,7 +562,7 @@ Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSu
   // solution (the support points are not on the common perpendicular of the axes, and
   // at small crossing angles that shift moves the point far along the axes).
   const Vec3 m = half_a.cross(half_b);
-  if (m.squaredNorm() > kCrossingChords * kCrossingChords * aa * bb) {
+  if (!parallel_chords(a, b)) {
     const double side = m.dot(direction);
     const Vec3 normal = (side < 0.0 ? -1.0 : 1.0) * m.normalized();
     for (int pass = 0; pass < 2; ++pass) {
@@ -584,9 +629,27 @@ MsmsLocalSolution internal::solve_msms_local_problem(const BeamSurface& a, const
     return out;
   }
   if (outcome == PhaseOutcome::intersection || was_penetrating) {
-    const Vec4 starts[2] = {first, guess};
-    const int start_count = first_is_guess ? 1 : 2;
-    if (saddle_search_from_scratch(ctx, starts, start_count, out, iterations, ev)) {
+    // Parallel chords without history (4.15''): the 2-D problem of the sections can
+    // have several penetrating roots; eight more starts facing along the directions
+    // kπ/4 of A's section, and the root with the least penetration is kept.
+    std::array<Vec4, 10> starts;
+    starts[0] = first;
+    starts[1] = guess;
+    int start_count = first_is_guess ? 1 : 2;
+    const bool parallel_scratch = !was_penetrating && parallel_chords(a.nodes(), b.nodes());
+    if (parallel_scratch) {
+      const Mat3 frame_a = a.interpolated_frame(guess[0]);
+      const Mat3 frame_b = b.interpolated_frame(guess[2]);
+      for (int k = 0; k < 8; ++k) {
+        const double angle = 0.25 * std::numbers::pi * k;
+        const Vec3 v = std::cos(angle) * frame_a.col(0) + std::sin(angle) * frame_a.col(1);
+        starts[start_count++] = Vec4(
+            guess[0], support_angle(a.section(), frame_a.col(0).dot(v), frame_a.col(1).dot(v)),
+            guess[2], support_angle(b.section(), -frame_b.col(0).dot(v), -frame_b.col(1).dot(v)));
+      }
+    }
+    if (saddle_search_from_scratch(ctx, starts.data(), start_count, parallel_scratch, out,
+                                   iterations, ev)) {
       out.iterations = iterations;
       return out;
     }
