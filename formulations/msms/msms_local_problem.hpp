@@ -19,9 +19,11 @@
 //  1. was_penetrating == false → safeguarded minimization of f from `start`:
 //     Newton steps on D H D, shifted by (−λ_min + 1e-3·λ_max) when the Cholesky
 //     factorization fails (indefinite H; (4.9)), each step scaled so |Δζ| ≤ 0.5 and
-//     |Δθ| ≤ 0.5 rad (4.8), then an Armijo backtracking line search on f (4.10) (if it fails
-//     with H positive definite, the full step is taken when it reduces the scaled
-//     residual: next to the minimum the decrease of f is below round-off). It reaches a
+//     |Δθ| ≤ 0.5 rad (4.8), then an Armijo backtracking line search on f (4.10) with the
+//     round-off level φ_f of f as slack (the full step is taken when H is positive
+//     definite and the predicted decrease is below φ_f, or when the search fails and
+//     the step reduces the scaled residual). A start from history that leaves the
+//     element is repeated once from msms_initial_guess. It reaches a
 //     minimum (the separated contact; the distant saddle of flat faces is avoided
 //     because every accepted step decreases f). A converged point whose H is not
 //     positive definite is accepted when s < 0 and n_A·n_B < 0 (the penetrating
@@ -32,19 +34,24 @@
 //     penetration (s < 0, n_A·n_B < 0, Γ_B inside A's section; (4.11)): the minimization would
 //     only slide into the intersection curve, slowly for nearly tangent surfaces.
 //  2. A penetrating pair: the wanted root is a saddle of f.
-//     a. was_penetrating == true → Newton on r (unshifted H, same step bound, no
-//        line search) from `start` (continuation from the last converged point).
-//        If it ends on g ≈ 0 or does not converge → 2b.
+//     a. was_penetrating == true → Newton on r (unshifted H, minimum-norm step (4.9'),
+//        same step bound, no line search) from `start` (continuation from the last
+//        converged point). If it ends on g ≈ 0, leaves the element or does not
+//        converge → 2b.
 //     b. "Normal-alignment" system (works from scratch, no history; (4.12)–(4.14)): solve
 //          e(c) = [Γ_A,ζ·n_B, Γ_A,θ·n_B, g·Γ_B,ζ, g·Γ_B,θ] = 0
 //        by Newton with backtracking on ½|S e|² (S: fixed scaling per iteration).
 //        Its roots are exactly the critical points of f with n_A ∥ n_B and g ∥ n_B;
 //        points of an intersection curve (g = 0, normals not parallel) are NOT
 //        roots, so it cannot slide into them. Tried from `start`, then from
-//        msms_initial_guess ((4.15), (4.16)); the root found is polished by Newton on r.
+//        msms_initial_guess ((4.15'), (4.16)); the root found is polished by Newton on r
+//        (where the system fails from a start, Newton on r from that start is tried).
+//        A root must satisfy (4.7) and lie off the intersection curve. Parallel chords
+//        without history: eight more starts (4.15''), the root with the largest s kept.
 //     A root with s < 0 is taken as a penetration only if n_A·n_B < 0 and Γ_B lies
-//     inside A's section at ζ_A ((4.11); this rejects the far-side critical points, e.g.
-//     A's back against B's back, which also have s < 0 and anti-parallel normals);
+//     inside A's section at ζ_A or Γ_A inside B's at ζ_B ((4.11); this rejects the
+//     far-side critical points, e.g. A's back against B's back, which also have s < 0
+//     and anti-parallel normals);
 //     otherwise the search goes on (step 1 leaves it, step 2 tries the next start).
 //  3. Classification of the final point (first match wins; docs/formulation.md §4
 //     "Classification"):
@@ -65,7 +72,9 @@
 //                            the largest eigenvalue (O(1)) would flag every small
 //                            gap. Exactly flat-to-flat contacts (n > 2 at θ = kπ/2
 //                            on both) are also singular and are reported here.
-//        not_converged       iteration cap or no root found
+//        not_converged       iteration cap, no root found, or (4.7) fails at the
+//                            returned point (`converged` is decided there, never
+//                            taken from a phase's exit)
 //        normals_not_opposed n_A·n_B ≥ 0
 //        converged           otherwise
 //     `in_contact` (the pair acts, (4.18)): s < 0, the residual converged (r = 0 at c), both
@@ -128,10 +137,13 @@ struct MsmsLocalSolution {
   bool in_contact = false;          ///< the pair acts (header comment, step 3)
 };
 
-/// Start for a pair without history: closest points of the two element chords
-/// (segments node 1 → node 2, clamped to ζ ∈ [−1, 1]; parallel chords: middle of
-/// the overlap), and for each element the θ whose outward section normal points,
-/// in that element's interpolated frame at ζ, towards the other chord point.
+/// Start for a pair without history (4.15)–(4.16), (4.15'): closest points of the two
+/// element chords (segments node 1 → node 2, clamped to ζ ∈ [−1, 1]; parallel chords:
+/// middle of the overlap), and for each element the θ whose outward section normal
+/// points, in that element's interpolated frame at ζ, towards the other chord point.
+/// Crossing chords: the normal is ±(h_A × h_B), and the chords are shifted by the
+/// section points facing along it before their closest points are taken (exact for
+/// straight untwisted elements).
 Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b);
 
 /// Solve and classify the local problem (see the header comment for the algorithm).
