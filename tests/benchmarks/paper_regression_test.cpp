@@ -96,13 +96,17 @@ TEST_P(PaperRegressionTest, NewtonCountsAndResultsAreUnchanged) {
 }
 
 // Values recorded from the MS-MS implementation of commit 6868108 (Release, GCC 12.2).
+// Case 3 counts since the local problem reports `converged` only with (4.7) at the
+// returned point (docs/formulation.md §4, Classification): before, some of its local
+// solves were accepted as contacts at points that were not solutions (245 sub-steps,
+// 1817 iterations, 35 bisections); the results are unchanged to 1e-6.
 INSTANTIATE_TEST_SUITE_P(
     PaperCases, PaperRegressionTest,
     ::testing::Values(PinnedCase{"cantilever_case1", 60, 242, 0, "C", 1.52262422447, "B",
                                  10021543.2017, 9446180.79513, 0.0100215432017},
                       PinnedCase{"cantilever_case2", 401, 1466, 0, "C", 0.0516722708777, "B",
                                  240328.944395, 599979.424492, 0.000240328944395},
-                      PinnedCase{"cantilever_case3", 245, 1817, 35, "C", 1.5, "B", 21568921.1704,
+                      PinnedCase{"cantilever_case3", 236, 1985, 32, "C", 1.5, "B", 21568921.1704,
                                  22818163.3391, 0.0215689211704},
                       PinnedCase{"cantilever_case4", 220, 880, 0, "C", 0.254957872604, "B",
                                  762069.21218, 1074043.81909, 0.000762069212179},
