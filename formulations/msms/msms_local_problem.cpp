@@ -391,7 +391,8 @@ void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
 // fails there, Newton on r from the same start), the root polished by Newton on r. A
 // root off the intersection curve (or a tangential touch) that passes (4.11) when
 // s < 0 is a candidate; the first one is returned, or, with `best_of_all` (parallel
-// chords, (4.15'')), the candidate with the largest s over all starts. Returns false
+// chords, (4.15'')), the candidate with opposed normals and the largest s over all
+// starts (the least penetration). Returns false
 // if there is none; `out` and `ev` then hold no meaning.
 bool saddle_search_from_scratch(const Context& ctx, const Vec4* starts, int start_count,
                                 bool best_of_all, MsmsLocalSolution& out, int& iterations,
@@ -629,14 +630,14 @@ MsmsLocalSolution internal::solve_msms_local_problem(const BeamSurface& a, const
     return out;
   }
   if (outcome == PhaseOutcome::intersection || was_penetrating) {
-    // Parallel chords without history (4.15''): the 2-D problem of the sections can
-    // have several penetrating roots; eight more starts facing along the directions
-    // kπ/4 of A's section, and the root with the least penetration is kept.
+    // Parallel chords (4.15''): the 2-D problem of the sections can have several
+    // penetrating roots; eight more starts facing along the directions kπ/4 of A's
+    // section, and the root with the least penetration is kept.
     std::array<Vec4, 10> starts;
     starts[0] = first;
     starts[1] = guess;
     int start_count = first_is_guess ? 1 : 2;
-    const bool parallel_scratch = !was_penetrating && parallel_chords(a.nodes(), b.nodes());
+    const bool parallel_scratch = parallel_chords(a.nodes(), b.nodes());
     if (parallel_scratch) {
       const Mat3 frame_a = a.interpolated_frame(guess[0]);
       const Mat3 frame_b = b.interpolated_frame(guess[2]);

@@ -391,7 +391,9 @@ TEST(MsmsPoseSweepTest, EverySolveAgreesWithTheExactGapOrExplainsWhy) {
   }
   table << "converged solves " << tally.converged << ", worst scaled residual / tolerance "
         << tally.worst_converged_residual << "; worst |gap error|/l of agreeing solves "
-        << tally.worst_agree_gap_error << "\n";
+        << tally.worst_agree_gap_error << "\n"
+        << "disagreements: crossing axes " << failures.size() << ", parallel axes "
+        << parallel_failures.size() << " (known limitation)\n";
   std::cout << table.str();
   for (std::size_t k = 0; k < failures.size() && k < 40; ++k) std::cout << failures[k] << "\n";
   for (std::size_t k = 0; k < parallel_failures.size() && k < 10; ++k) {
@@ -400,11 +402,11 @@ TEST(MsmsPoseSweepTest, EverySolveAgreesWithTheExactGapOrExplainsWhy) {
   EXPECT_LE(tally.worst_converged_residual, 1.0);
   EXPECT_TRUE(failures.empty()) << failures.size() << " unexplained disagreements";
   // Known limitation (docs/formulation.md §4, "The pose sweep"): penetrating parallel
-  // pairs whose least-penetration root has neither contact point inside the other
-  // section fail the far-side test (4.11), and from scratch some end on a deeper root
-  // or without one. None of these is `converged` (the residual check above), and the
-  // count may only go down: 81 of 3750 parallel solves when this was written.
-  EXPECT_LE(parallel_failures.size(), 81u) << "parallel: " << parallel_failures.size();
+  // pairs, mostly without history, whose least-penetration root fails the far-side
+  // test (4.11) or is reached from none of the starts (4.15'') end on a deeper root or
+  // without one. None of these is `converged` (the residual check above), and the
+  // count may only go down: 65 of 3750 parallel solves when this was written.
+  EXPECT_LE(parallel_failures.size(), 65u) << "parallel: " << parallel_failures.size();
 }
 
 }  // namespace
