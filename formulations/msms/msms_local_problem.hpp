@@ -87,7 +87,9 @@
 // minimization (step 1) or of the continuation (step 2a) has |ζ| > 1 + zeta_tolerance
 // + 0.25 and the last step increased that |ζ|, the closest point is
 // running away into the extension of the element: the search stops there and
-// reports outside_element (a neighbouring pair owns the point). The minimization
+// reports outside_element (a neighbouring pair owns the point); a minimization from
+// a history start is first repeated from msms_initial_guess, and a continuation goes
+// on to step 2b, outside_element only if that finds no root. The minimization
 // also stops after 8 consecutive iterates with |ζ| > 1 + zeta_tolerance + 0.001 (a slow slide
 // towards the intersection of the extended surfaces beyond the element end); the
 // pair's history keeps the last iterate, so a point that is really coming back
