@@ -46,6 +46,8 @@ class AllAnglePairEvaluator {
   const AllAngleSettings& settings() const { return settings_; }
   /// Points a pair can have: the line part's Gauss points, then the point-to-point point.
   int point_capacity() const { return line_.point_capacity() + 1; }
+  /// The largest gap at which its line part acts (the capsule screen, (6.4a)).
+  double activation_gap() const { return line_.activation_gap(); }
 
   /// Evaluate one candidate pair into `out` (its DOFs, histories and contributions), as
   /// ElementPairContact::evaluate_pair.
@@ -80,7 +82,7 @@ class AllAngleContact final : public ElementPairContact {
                      PairEvaluation& out) override;
   std::optional<ContactPointHistory> transfer_history(const ContactPointHistory& exit, int side_a,
                                                       int side_b, bool swapped) const override;
-  double activation_gap() const override { return line_.activation_gap(); }
+  double activation_gap() const override { return evaluator_.activation_gap(); }
 
  private:
   AllAnglePairEvaluator evaluator_;

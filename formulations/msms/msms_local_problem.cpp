@@ -6,8 +6,10 @@
 #include "formulations/search/centerline.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace bc {
 
@@ -30,7 +32,9 @@ constexpr double kOutsideSlack = 1e-3;    // |ζ| > 1 + zeta_tolerance + this: a
 constexpr int kMaxOutsideIterations = 8;  // consecutive minimization iterates outside: stop
 constexpr double kArmijo = 1e-4;
 constexpr int kMaxBacktracks = 40;
-constexpr double kAntiParallel = 1e-6;  // n_A·n_B ≤ −1 + this: normals anti-parallel
+constexpr double kAntiParallel = 1e-6;    // n_A·n_B ≤ −1 + this: normals anti-parallel
+constexpr double kSingularStep = 1e-10;   // σ/σ_max below this: a singular direction (4.9')
+constexpr double kCrossingChords = 1e-6;  // |ĥ_A × ĥ_B| above this: chords cross (4.15')
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 enum class PhaseOutcome { converged, intersection, escaped, failed };
@@ -82,6 +86,15 @@ bool beyond(const Vec4& c, double limit) {
   return std::abs(c[0]) > limit || std::abs(c[2]) > limit;
 }
 
+// Minimum-norm solution of M x = y, dropping the singular directions of M with
+// σ ≤ 10⁻¹⁰ σ_max (4.9'): for parallel axes the axial shift (and, in (4.12), the first
+// row) is exactly singular, and a plain LU solve turns its round-off into a step.
+Vec4 minimum_norm_solve(const Mat4& m, const Vec4& y) {
+  Eigen::JacobiSVD<Mat4> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  svd.setThreshold(kSingularStep);
+  return svd.solve(y);
+}
+
 // Scale a step so that |Δζ| ≤ 0.5 and |Δθ| ≤ 0.5 rad (direction kept).
 Vec4 bounded_step(const Vec4& step) {
   const double zeta_ratio = std::max(std::abs(step[0]), std::abs(step[2])) / kMaxZetaStep;
@@ -94,15 +107,23 @@ double objective(const Context& ctx, const Vec4& c) {
   return 0.5 * (ctx.a.position(c[0], c[1]) - ctx.b.position(c[2], c[3])).squaredNorm();
 }
 
+// Round-off level of f = ½|g|² (and of its decrease along a step): 8 ε (|g| (|Γ_A| +
+// |Γ_B|) + f), the noise floor of the line search (4.10).
+double objective_noise(const MsmsLocalEvaluation& ev) {
+  return 8.0 * kEps *
+         (ev.g.norm() * (ev.a.position.norm() + ev.b.position.norm()) + 0.5 * ev.g.squaredNorm());
+}
+
 bool intersecting(const Context& ctx, const MsmsLocalEvaluation& ev) {
   return ev.g.norm() <= ctx.options.intersection_tolerance * ctx.section_size;
 }
 
-// Penetration plausibility: is `point` inside A's section plane cut at ζ? The local
-// coordinates l = Q_A(ζ)⁻¹ (point − x_A(ζ)) must satisfy |l1/a|ⁿ + |l2/b|ⁿ < 1.
-// A critical point with s < 0 is a penetration only if Γ_B is inside A there; the
-// far-side critical points (A's back against B's back, also with s < 0 and
-// anti-parallel normals) fail this test.
+// Penetration plausibility: is `point` inside the section of `surface` cut at ζ? The
+// local coordinates l = Q(ζ)⁻¹ (point − x(ζ)) must satisfy |l1/a|ⁿ + |l2/b|ⁿ < 1.
+// A critical point with s < 0 is a penetration only if Γ_B is inside A or Γ_A inside B
+// there (4.11); the far-side critical points (A's back against B's back, also with
+// s < 0 and anti-parallel normals) fail both. One point suffices: where B goes through
+// A (elongated sections), B's deepest point lies beyond A's far side.
 bool inside_section(const BeamSurface& surface, double zeta, const Vec3& point) {
   const Vec3 local =
       surface.interpolated_frame(zeta).partialPivLu().solve(point - surface.axis_point(zeta));
@@ -115,7 +136,7 @@ bool inside_section(const BeamSurface& surface, double zeta, const Vec3& point) 
 bool is_penetrating_contact(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev) {
   const Vec3 normal_a = BeamSurface::outward_normal(ev.a);
   return -ev.g.dot(normal_a) < 0.0 && normal_a.dot(BeamSurface::outward_normal(ev.b)) < 0.0 &&
-         inside_section(ctx.a, c[0], ev.b.position);
+         (inside_section(ctx.a, c[0], ev.b.position) || inside_section(ctx.b, c[2], ev.a.position));
 }
 
 // Move from a saddle of f along the physical direction `direction` (either sign),
@@ -185,10 +206,14 @@ PhaseOutcome minimize_distance(const Context& ctx, Vec4& c, int& iterations,
     const Vec4 step = bounded_step(d.cwiseProduct(step_scaled));
     const double f0 = 0.5 * ev.g.squaredNorm();
     const double slope = ev.residual.dot(step);
+    // Round-off of f = ½|g|² from surface points of size |Γ|: about |g| ε |Γ| (4.10).
+    const double f_noise = objective_noise(ev);
     double t = 1.0;
-    bool accepted = false;
-    for (int k = 0; k < kMaxBacktracks; ++k, t *= 0.5) {
-      if (objective(ctx, c + t * step) <= f0 + kArmijo * t * slope + 8.0 * kEps * f0) {
+    // Next to the minimum the predicted decrease is below the round-off of f and a
+    // line search would only follow noise: take the Newton step.
+    bool accepted = positive_definite && -slope <= f_noise;
+    for (int k = 0; !accepted && k < kMaxBacktracks; ++k, t *= 0.5) {
+      if (objective(ctx, c + t * step) <= f0 + kArmijo * t * slope + f_noise) {
         accepted = true;
         break;
       }
@@ -229,7 +254,7 @@ PhaseOutcome newton_on_residual(const Context& ctx, Vec4& c, int& iterations, in
     if (escaped(c)) return PhaseOutcome::escaped;
     const Vec4 d = column_scaling(ev);
     const Mat4 hs = d.asDiagonal() * ev.hessian * d.asDiagonal();
-    const Vec4 step_scaled = -hs.fullPivLu().solve(d.cwiseProduct(ev.residual));
+    const Vec4 step_scaled = -minimum_norm_solve(hs, d.cwiseProduct(ev.residual));
     if (!step_scaled.allFinite()) return PhaseOutcome::failed;
     const Vec4 next = wrapped(c + bounded_step(d.cwiseProduct(step_scaled)));
     const bool leaving = leaving_element(ctx.options, c, next);
@@ -265,16 +290,24 @@ PhaseOutcome solve_normal_alignment(const Context& ctx, Vec4& c, int& iterations
     }
     if (it >= ctx.options.max_iterations) return PhaseOutcome::failed;
     if (escaped(c)) return PhaseOutcome::escaped;
-    const Vec4 step = bounded_step(-jacobian.fullPivLu().solve(e));
+    const Vec4 step =
+        bounded_step(-minimum_norm_solve(scaling.asDiagonal() * jacobian, scaling.cwiseProduct(e)));
     if (!step.allFinite()) return PhaseOutcome::failed;
+    // Round-off of the merit function: |S e| ε (ℓ + |Γ_A| + |Γ_B|) (4.14); when the
+    // predicted decrease 2·merit is below it, the Newton step is taken as it is.
+    const double noise =
+        8.0 * kEps *
+        (std::sqrt(2.0 * merit) * (ctx.section_size + ctx.a.position(c[0], c[1]).norm() +
+                                   ctx.b.position(c[2], c[3]).norm()) +
+         merit);
     double t = 1.0;
-    bool accepted = false;
+    bool accepted = 2.0 * merit <= noise;
     Vec4 e_trial;
     Mat4 j_trial;
-    for (int k = 0; k < kMaxBacktracks; ++k, t *= 0.5) {
+    for (int k = 0; !accepted && k < kMaxBacktracks; ++k, t *= 0.5) {
       msms_normal_alignment_system(ctx.a, ctx.b, c + t * step, e_trial, j_trial);
       const double trial = 0.5 * scaling.cwiseProduct(e_trial).squaredNorm();
-      if (std::isfinite(trial) && trial <= merit * (1.0 - 2.0 * kArmijo * t) + 8.0 * kEps * merit) {
+      if (std::isfinite(trial) && trial <= merit * (1.0 - 2.0 * kArmijo * t) + noise) {
         accepted = true;
         break;
       }
@@ -324,17 +357,21 @@ void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
                           std::isfinite(out.near_parallel_measure);
   const bool tiny_gap = intersecting(ctx, ev);
   const bool anti_parallel = out.normal_a.dot(out.normal_b) <= -1.0 + kAntiParallel;
-  const bool converged =
+  const bool phase_converged =
       outcome == PhaseOutcome::converged || outcome == PhaseOutcome::intersection;
   const double zeta_limit = 1.0 + ctx.options.zeta_tolerance;
   const bool inside = std::abs(out.c[0]) <= zeta_limit && std::abs(out.c[2]) <= zeta_limit;
   const bool opposed = out.normal_a.dot(out.normal_b) < 0.0;
-  out.residual_converged = all_finite && converged && residual_converged(ctx, ev);
+  // (4.7) checked at the returned point itself, whatever the phase reported. A point
+  // with |g| ≤ τ_int ℓ that does not satisfy it is on (or next to) an intersection
+  // curve, also when its normals happen to be nearly anti-parallel (shallow overlap).
+  out.residual_converged = all_finite && residual_converged(ctx, ev);
+  const bool converged = phase_converged && out.residual_converged;
   if (!all_finite) {
     out.status = LocalStatus::not_converged;
   } else if (outcome == PhaseOutcome::escaped || !inside) {
     out.status = LocalStatus::outside_element;
-  } else if (converged && tiny_gap && !anti_parallel) {
+  } else if (phase_converged && tiny_gap && (!anti_parallel || !out.residual_converged)) {
     out.status = LocalStatus::intersection_root;
   } else if (!tiny_gap && out.near_parallel_measure <= ctx.options.near_parallel_tolerance) {
     out.status = LocalStatus::near_parallel;
@@ -350,22 +387,46 @@ void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
                     (out.status == LocalStatus::near_parallel && out.residual_converged));
 }
 
-// Step 2b from a list of starts, each polished by Newton on r. Returns true and
-// fills `out` when a root off the intersection curve (or a tangential touch) is found.
+// Step 2b from a list of starts: the normal-alignment system from each start (if it
+// fails there, Newton on r from the same start), the root polished by Newton on r. A
+// root off the intersection curve (or a tangential touch) that passes (4.11) when
+// s < 0 is a candidate; the first one is returned, or, with `best_of_all` (parallel
+// chords, (4.15'')), the candidate with opposed normals and the largest s over all
+// starts (the least penetration). Returns false
+// if there is none; `out` and `ev` then hold no meaning.
 bool saddle_search_from_scratch(const Context& ctx, const Vec4* starts, int start_count,
-                                MsmsLocalSolution& out, int& iterations, MsmsLocalEvaluation& ev) {
+                                bool best_of_all, MsmsLocalSolution& out, int& iterations,
+                                MsmsLocalEvaluation& ev) {
+  bool found = false;
+  MsmsLocalSolution candidate;
+  MsmsLocalEvaluation candidate_ev;
   for (int k = 0; k < start_count; ++k) {
     Vec4 c = starts[k];
-    if (solve_normal_alignment(ctx, c, iterations) != PhaseOutcome::converged) continue;
-    Vec4 polished = c;
-    const PhaseOutcome polish = newton_on_residual(ctx, polished, iterations, 10, ev);
+    PhaseOutcome polish = PhaseOutcome::failed;
+    if (solve_normal_alignment(ctx, c, iterations) == PhaseOutcome::converged) {
+      polish = newton_on_residual(ctx, c, iterations, 10, candidate_ev);
+    }
+    if (polish != PhaseOutcome::converged && polish != PhaseOutcome::intersection) {
+      c = starts[k];
+      polish = newton_on_residual(ctx, c, iterations, ctx.options.max_iterations, candidate_ev);
+    }
     if (polish != PhaseOutcome::converged && polish != PhaseOutcome::intersection) continue;
-    classify(ctx, polished, ev, polish, out);
-    if (out.status == LocalStatus::intersection_root) continue;
-    if (out.gap < 0.0 && !is_penetrating_contact(ctx, polished, ev)) continue;
-    return true;
+    classify(ctx, c, candidate_ev, polish, candidate);
+    if (candidate.status == LocalStatus::intersection_root || !candidate.residual_converged ||
+        (intersecting(ctx, candidate_ev) &&
+         candidate.normal_a.dot(candidate.normal_b) > -1.0 + kAntiParallel)) {
+      continue;
+    }
+    if (best_of_all && !(candidate.normal_a.dot(candidate.normal_b) < 0.0)) continue;
+    if (candidate.gap < 0.0 && !is_penetrating_contact(ctx, c, candidate_ev)) continue;
+    if (!found || candidate.gap > out.gap) {
+      out = candidate;
+      ev = candidate_ev;
+      found = true;
+    }
+    if (!best_of_all) return true;
   }
-  return false;
+  return found;
 }
 
 }  // namespace
@@ -456,22 +517,29 @@ double support_angle(const SuperellipseSection& section, double dx, double dy) {
   return wrap_angle(std::atan2(y, x));
 }
 
+// The chords are parallel for (4.15'): |h_A × h_B| ≤ kCrossingChords |h_A| |h_B|.
+bool parallel_chords(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b) {
+  const Vec3 half_a = 0.5 * (a.position[1] - a.position[0]);
+  const Vec3 half_b = 0.5 * (b.position[1] - b.position[0]);
+  return half_a.cross(half_b).squaredNorm() <=
+         kCrossingChords * kCrossingChords * half_a.squaredNorm() * half_b.squaredNorm();
+}
+
 }  // namespace
 
 Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b) {
-  const Vec3 mid_a = 0.5 * (a.position[0] + a.position[1]);
   const Vec3 half_a = 0.5 * (a.position[1] - a.position[0]);
-  const Vec3 mid_b = 0.5 * (b.position[0] + b.position[1]);
   const Vec3 half_b = 0.5 * (b.position[1] - b.position[0]);
   const double aa = half_a.squaredNorm();
   const double bb = half_b.squaredNorm();
   const Eigen::Vector2d st =
       chord_closest_parameters(a.position[0], a.position[1], b.position[0], b.position[1]);
-  const double s = st[0];
-  const double t = st[1];
-  const Vec3 point_a = mid_a + s * half_a;
-  const Vec3 point_b = mid_b + t * half_b;
-  Vec3 direction = point_b - point_a;
+  double s = st[0];
+  double t = st[1];
+  const auto chord_point = [](const ElementSurfaceNodes& nodes, double zeta) {
+    return 0.5 * (1.0 - zeta) * nodes.position[0] + 0.5 * (1.0 + zeta) * nodes.position[1];
+  };
+  Vec3 direction = chord_point(b, t) - chord_point(a, s);
   const double size = std::max({a.section->a(), a.section->b(), b.section->a(), b.section->b()});
   if (direction.norm() <= 1e-9 * size) {
     direction = half_a.cross(half_b);
@@ -481,13 +549,36 @@ Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSu
   }
   const BeamSurface surface_a(a);
   const BeamSurface surface_b(b);
-  const Mat3 frame_a = surface_a.interpolated_frame(s);
-  const Mat3 frame_b = surface_b.interpolated_frame(t);
-  const double theta_a =
-      support_angle(*a.section, frame_a.col(0).dot(direction), frame_a.col(1).dot(direction));
-  const double theta_b =
-      support_angle(*b.section, -frame_b.col(0).dot(direction), -frame_b.col(1).dot(direction));
-  return Eigen::Vector4d(s, theta_a, t, theta_b);
+  const auto angles = [&](double zeta_a, double zeta_b, const Vec3& v) {
+    const Mat3 frame_a = surface_a.interpolated_frame(zeta_a);
+    const Mat3 frame_b = surface_b.interpolated_frame(zeta_b);
+    return Eigen::Vector2d(
+        support_angle(*a.section, frame_a.col(0).dot(v), frame_a.col(1).dot(v)),
+        support_angle(*b.section, -frame_b.col(0).dot(v), -frame_b.col(1).dot(v)));
+  };
+  Eigen::Vector2d theta = angles(s, t, direction);
+  // Crossing chords (4.15'): the contact normal is ±m, m = h_A × h_B, on the side of B's
+  // chord; the points are the closest points of the chords shifted by the section
+  // points facing along ±m, which for straight untwisted elements is the exact
+  // solution (the support points are not on the common perpendicular of the axes, and
+  // at small crossing angles that shift moves the point far along the axes).
+  const Vec3 m = half_a.cross(half_b);
+  if (!parallel_chords(a, b)) {
+    const double side = m.dot(direction);
+    const Vec3 normal = (side < 0.0 ? -1.0 : 1.0) * m.normalized();
+    for (int pass = 0; pass < 2; ++pass) {
+      theta = angles(s, t, normal);
+      const Vec3 offset_a = surface_a.position(s, theta[0]) - chord_point(a, s);
+      const Vec3 offset_b = surface_b.position(t, theta[1]) - chord_point(b, t);
+      const Eigen::Vector2d shifted =
+          chord_closest_parameters(a.position[0] + offset_a, a.position[1] + offset_a,
+                                   b.position[0] + offset_b, b.position[1] + offset_b);
+      s = shifted[0];
+      t = shifted[1];
+    }
+    theta = angles(s, t, normal);
+  }
+  return Eigen::Vector4d(s, theta[0], t, theta[1]);
 }
 
 MsmsLocalSolution solve_msms_local_problem(const ElementSurfaceNodes& a,
@@ -510,12 +601,23 @@ MsmsLocalSolution internal::solve_msms_local_problem(const BeamSurface& a, const
   int iterations = 0;
   const bool stale_start =
       !was_penetrating && beyond(start, 1.0 + options.zeta_tolerance + kOutsideMargin);
-  const Vec4 first = wrapped(stale_start ? msms_initial_guess(a.nodes(), b.nodes()) : start);
+  const Vec4 guess = wrapped(msms_initial_guess(a.nodes(), b.nodes()));
+  const Vec4 first = stale_start ? guess : wrapped(start);
+  const bool first_is_guess = (guess - first).cwiseAbs().maxCoeff() <= 1e-12;
   Vec4 c = first;
-  const PhaseOutcome outcome =
-      was_penetrating ? newton_on_residual(ctx, c, iterations, options.max_iterations, ev)
-                      : minimize_distance(ctx, c, iterations, ev);
-  if (outcome == PhaseOutcome::escaped) {
+  PhaseOutcome outcome = was_penetrating
+                             ? newton_on_residual(ctx, c, iterations, options.max_iterations, ev)
+                             : minimize_distance(ctx, c, iterations, ev);
+  // A minimization from a history start that leaves the element is repeated once from
+  // the chord guess (4.15'): at small crossing angles a step from a nearby start can
+  // run far along the axes although the point is inside.
+  if (outcome == PhaseOutcome::escaped && !was_penetrating && !first_is_guess) {
+    c = guess;
+    outcome = minimize_distance(ctx, c, iterations, ev);
+  }
+  // A minimization that leaves the element ends there (phase 1 item 6); a
+  // continuation that does (phase 2) falls back on the search from scratch (phase 3).
+  if (outcome == PhaseOutcome::escaped && !was_penetrating) {
     classify(ctx, c, ev, outcome, out);
     out.iterations = iterations;
     return out;
@@ -528,9 +630,27 @@ MsmsLocalSolution internal::solve_msms_local_problem(const BeamSurface& a, const
     return out;
   }
   if (outcome == PhaseOutcome::intersection || was_penetrating) {
-    const Vec4 starts[2] = {first, wrapped(msms_initial_guess(a.nodes(), b.nodes()))};
-    const int start_count = (starts[1] - first).cwiseAbs().maxCoeff() > 1e-12 ? 2 : 1;
-    if (saddle_search_from_scratch(ctx, starts, start_count, out, iterations, ev)) {
+    // Parallel chords (4.15''): the 2-D problem of the sections can have several
+    // penetrating roots; eight more starts facing along the directions kπ/4 of A's
+    // section, and the root with the least penetration is kept.
+    std::array<Vec4, 10> starts;
+    starts[0] = first;
+    starts[1] = guess;
+    int start_count = first_is_guess ? 1 : 2;
+    const bool parallel_scratch = parallel_chords(a.nodes(), b.nodes());
+    if (parallel_scratch) {
+      const Mat3 frame_a = a.interpolated_frame(guess[0]);
+      const Mat3 frame_b = b.interpolated_frame(guess[2]);
+      for (int k = 0; k < 8; ++k) {
+        const double angle = 0.25 * std::numbers::pi * k;
+        const Vec3 v = std::cos(angle) * frame_a.col(0) + std::sin(angle) * frame_a.col(1);
+        starts[start_count++] = Vec4(
+            guess[0], support_angle(a.section(), frame_a.col(0).dot(v), frame_a.col(1).dot(v)),
+            guess[2], support_angle(b.section(), -frame_b.col(0).dot(v), -frame_b.col(1).dot(v)));
+      }
+    }
+    if (saddle_search_from_scratch(ctx, starts.data(), start_count, parallel_scratch, out,
+                                   iterations, ev)) {
       out.iterations = iterations;
       return out;
     }
