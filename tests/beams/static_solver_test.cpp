@@ -161,6 +161,7 @@ TEST(StaticSolverTest, FourSubstepsGiveTheStateOfOneInTheLinearRange) {
 TEST(StaticSolverTest, ClampReactionsBalanceTheTipLoadInTheDeformedConfiguration) {
   // Large deflection (tip deflection about 0.1 L), so the moment arm is the deformed one.
   Model model = make_rod(8, ElementType::quadratic, false);
+  model.solver.convergence = ConvergenceTest::strict;  // balance to 1e-8 is the subject
   const double scale = bending_stiffness(model) / (kLength * kLength);
   const Vec3 force = scale * Vec3(0.0, 0.15, -0.3);
   const Vec3 moment = scale * kLength * Vec3(0.05, 0.0, 0.1);
@@ -288,6 +289,7 @@ TEST(StaticSolverTest, NewtonIterationsConvergeQuadratically) {
   const double moment = 0.3 * std::numbers::pi * bending_stiffness(model) / kLength;
   model.steps.push_back(tip_load_step(model, "bend", 1.0, 1, Vec3::Zero(), moment * Vec3::UnitY()));
   model.steps.back().adaptive = false;
+  model.solver.convergence = ConvergenceTest::strict;  // iterate down to round-off
   model.solver.residual_tolerance = 1e-9;
 
   const Solved solved = solve(model);
