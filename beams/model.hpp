@@ -102,12 +102,11 @@ struct LoadStep {
 };
 
 /// Which test ends the Newton iterations of a sub-step (docs/formulation.md (2.25),
-/// (2.25a)): the criteria of the paper's own code (the default: the paper suite shows
-/// the strict test buys no accuracy that matters), or the strict test.
+/// (2.25a)): the strict default, or the criteria of the paper's own code.
 enum class ConvergenceTest { strict, paper };
 
 struct SolverSettings {
-  ConvergenceTest convergence = ConvergenceTest::paper;
+  ConvergenceTest convergence = ConvergenceTest::strict;
   double paper_tolerance = 1e-4;       ///< factor of both criteria of the paper test (2.25a)
   double residual_tolerance = 1e-6;    ///< L-error bound [N], absolute floor
   double relative_tolerance = 1e-10;   ///< L-error bound relative to the max-norm of the

@@ -6,13 +6,11 @@
 // Convergence per iteration, as in the paper's appendix (2.23):
 //   L-error = max-norm of the residual on the free DOFs [N, N m]
 //   D-error = max-norm of the DOF increment of the iteration [m, rad]
-// A sub-step converges by the paper code's test (2.25a), the default: L-error ≤ κ ·
-// mean first-iteration L-error of the sub-steps so far, and the increments of
-// displacement and rotation ≤ κ · the current totals; or by the strict test (2.25):
-// L-error ≤ tol and D-error ≤ increment_tolerance · model size, or L-error ≤ 1e-3 tol,
-// where (2.24) tol = max(residual_tolerance, relative_tolerance · largest residual
-// entry including reactions, 16 ε E A X / h: the round-off level of the element
-// forces, with E A the largest section stiffness, X the model size and
+// A sub-step converges (test (2.25)) when L-error ≤ tol and D-error ≤
+// increment_tolerance · model size, or when L-error ≤ 1e-3 tol, where the tolerance
+// (2.24) is tol = max(residual_tolerance, relative_tolerance · largest residual entry
+// of the current iteration including reactions, 16 ε E A X / h: the round-off level
+// of the element forces, with E A the largest section stiffness, X the model size and
 // h the shortest element). A sub-step fails on NaN/Inf, on the iteration cap, on a
 // failed force contribution, on a singular tangent or on a rotation step above 0.9π
 // (1.8).

@@ -226,8 +226,8 @@ int main(int argc, char** argv) {
                   "multiply every step's initial sub-step count")
       ->check(CLI::Range(1, 100000));
   run->add_option("--convergence", run_arguments.convergence,
-                  "Newton convergence test, overrides [solver] convergence: paper (the default, "
-                  "the paper code's criteria, docs/formulation.md (2.25a)) or strict (2.25)")
+                  "Newton convergence test, overrides [solver] convergence: strict, or paper "
+                  "(the paper code's criteria, docs/formulation.md (2.25a))")
       ->check(CLI::IsMember({"strict", "paper"}));
   run->add_option("--set", run_arguments.settings,
                   "a formulation setting FORMULATION.KEY=VALUE, e.g. msms.local_tolerance=1e-10 "

@@ -793,8 +793,8 @@ void write_suite_readme(const fs::path& file, const SuiteTable& table,
     }
   }
 
-  // Newton logs of the first sub-steps: per scene, its first run and the runs with a
-  // swept convergence test, side by side (the form of the paper's appendix).
+  // Newton logs of the first sub-steps: per scene, its first run and the runs with
+  // the paper's convergence test, side by side (the form of the paper's appendix).
   if (provenance.newton_log_substeps > 0) {
     std::map<std::string, std::vector<std::size_t>> by_scene;
     std::vector<std::string> scene_order;
@@ -805,13 +805,13 @@ void write_suite_readme(const fs::path& file, const SuiteTable& table,
       const std::string scene = text_of(table.at(r, "scene_name"));
       std::vector<std::size_t>& runs = by_scene[scene];
       if (runs.empty()) scene_order.push_back(scene);
-      const bool swept_test = !text_at(object_at(records[r], "sweep"), "convergence").empty();
-      if (runs.empty() || swept_test) runs.push_back(r);
+      const bool paper_test = text_at(object_at(records[r], "sweep"), "convergence") == "paper";
+      if (runs.empty() || paper_test) runs.push_back(r);
     }
     if (!scene_order.empty()) {
       out << "\n## Newton logs\n\n"
           << "The first " << provenance.newton_log_substeps << " sub-steps of each scene's "
-          << "first run and of its runs with another convergence test, in the form of the "
+          << "first run and of its runs with the paper's convergence test, in the form of the "
           << "paper's convergence appendix (`newton.csv`): the L-error (max-norm of the free "
           << "residual [N, N m]) before each linear solve, from iteration 0 (the prescribed "
           << "increment of the sub-step imposed, nothing solved yet), and the D-error (max-norm "

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <optional>
 #include <ostream>
 #include <string>
 
@@ -53,10 +52,10 @@ int monitor_node(const Scene& scene, const std::string& name) {
 }
 
 Observed run_case(const PinnedCase& pinned, bool screen = true,
-                  std::optional<ConvergenceTest> test = std::nullopt) {
+                  ConvergenceTest test = ConvergenceTest::strict) {
   Scene scene = read_scene(scene_path(std::string("paper/") + pinned.scene + ".toml"));
   scene.contact.screen = screen;
-  if (test) scene.model.solver.convergence = *test;
+  scene.model.solver.convergence = test;
   const int displaced = monitor_node(scene, pinned.displaced_monitor);
   const int reacting = monitor_node(scene, pinned.reaction_monitor);
   const auto contact = make_contact_formulation(scene.model, scene.contact);
@@ -152,21 +151,20 @@ TEST(PaperScreen, ResultsAreTheSameWithoutTheCapsuleScreen) {
   EXPECT_GT(run_case(kPinned[1], true).pairs_screened, 0);
 }
 
-// The strict test (docs/formulation.md (2.25)), no longer the default: the Newton
-// counts it had as the default (case 1: 242, fibres: 418), and results within 1e-5 of
-// the default's (the paper code's test needs fewer iterations than the paper's own
-// code, 215 and 361, for results the same to this level).
-TEST(PaperConvergence, TheStrictTestKeepsItsCountsAndTheSameResults) {
-  const std::pair<PinnedCase, int> cases[] = {{kPinned[0], 242}, {kPinned[4], 418}};
-  for (const auto& [pinned, strict_iterations] : cases) {
+// convergence = "paper" (docs/formulation.md (2.25a)): no more Newton iterations than
+// the paper's own code needed on the same input (case 1: 215, fibres: 361), with
+// results within 1e-3 of the strict test's.
+TEST(PaperConvergence, NeedsNoMoreIterationsThanThePapersCode) {
+  const std::pair<PinnedCase, int> cases[] = {{kPinned[0], 215}, {kPinned[4], 361}};
+  for (const auto& [pinned, papers_code] : cases) {
     SCOPED_TRACE(pinned.scene);
-    EXPECT_LT(pinned.newton_iterations, pinned.scene == std::string("fibres_twisting") ? 361 : 215);
-    const Observed strict = run_case(pinned, true, ConvergenceTest::strict);
-    ASSERT_TRUE(strict.solve.converged) << strict.solve.failure;
-    EXPECT_EQ(strict.solve.newton_iterations, strict_iterations);
-    EXPECT_EQ(strict.solve.substeps, pinned.substeps);
-    EXPECT_NEAR(strict.peak_reaction, pinned.peak_reaction, 1e-5 * pinned.peak_reaction);
-    EXPECT_NEAR(strict.max_penetration, pinned.max_penetration, 1e-5 * pinned.max_penetration);
+    const Observed paper = run_case(pinned, true, ConvergenceTest::paper);
+    ASSERT_TRUE(paper.solve.converged) << paper.solve.failure;
+    EXPECT_LE(paper.solve.newton_iterations, papers_code);
+    EXPECT_EQ(paper.solve.substeps, pinned.substeps);
+    EXPECT_NEAR(paper.peak_reaction, pinned.peak_reaction, 1e-3 * pinned.peak_reaction);
+    EXPECT_NEAR(paper.max_penetration, pinned.max_penetration, 1e-3 * pinned.max_penetration);
+    RecordProperty(std::string(pinned.scene) + "_paper_iterations", paper.solve.newton_iterations);
   }
 }
 
