@@ -103,29 +103,24 @@ TEST_P(PaperRegressionTest, NewtonCountsAndResultsAreUnchanged) {
 }
 
 // Values recorded from the MS-MS implementation of commit 6868108 (Release, GCC 12.2).
-// Changes since, each with results unchanged to 1e-6 unless said:
-// * the default convergence test is the paper code's (2.25a) (docs/formulation.md §2:
-//   the strict test bought no accuracy that matters): every count fell (case 1
-//   242 → 182, case 2 1466 → 1065, case 3 1814 → 1518 with 30 bisections instead of
-//   35, case 4 880 → 595, fibres 418 → 310), the peak reactions moved by less than
-//   1e-5 (case 3: 0.5 %, its bisections sample the peak at other times);
+// Changes since, each with results unchanged to 1e-6:
 // * case 3: the local problem reports `converged` only with (4.7) at the returned
 //   point (docs/formulation.md §4, Classification): before, some of its local solves
-//   were accepted as contacts at points that were not solutions;
-// * case 3: the capsule screen (6.4a) leaves pairs farther apart than the margin with
-//   the separated history of their last evaluation, so the local problems of its
-//   bisected contact onset start elsewhere (cases 1, 2 and the fibres are identical
-//   with and without the screen, PaperScreen below).
-const PinnedCase kPinned[] = {PinnedCase{"cantilever_case1", 60, 182, 0, "C", 1.52262422447, "B",
+//   were accepted as contacts at points that were not solutions (245 sub-steps, 1817
+//   iterations, 35 bisections before);
+// * the capsule screen (6.4a) leaves pairs farther apart than the margin with the
+//   separated history of their last evaluation; cases 1, 2 and the fibres are
+//   identical with and without it (PaperScreen below).
+const PinnedCase kPinned[] = {PinnedCase{"cantilever_case1", 60, 242, 0, "C", 1.52262422447, "B",
                                          10021543.2017, 9446180.79513, 0.0100215432017},
-                              PinnedCase{"cantilever_case2", 401, 1065, 0, "C", 0.0516722708778,
-                                         "B", 240328.944395, 599979.424493, 0.00024032894439},
-                              PinnedCase{"cantilever_case3", 216, 1518, 30, "C", 1.5, "B",
-                                         21683484.9021, 22701550.978, 0.0216834849021},
-                              PinnedCase{"cantilever_case4", 220, 595, 0, "C", 0.254957783444, "B",
-                                         762069.938699, 1074043.81909, 0.000762070238057},
-                              PinnedCase{"fibres_twisting", 102, 310, 0, "C", 0.0, "C",
-                                         579.676538558, 198.568881534, 0.00335788919423}};
+                              PinnedCase{"cantilever_case2", 401, 1466, 0, "C", 0.0516722708777,
+                                         "B", 240328.944395, 599979.424492, 0.000240328944395},
+                              PinnedCase{"cantilever_case3", 236, 1985, 32, "C", 1.5, "B",
+                                         21568921.1704, 22818163.3391, 0.0215689211704},
+                              PinnedCase{"cantilever_case4", 220, 880, 0, "C", 0.254957872604, "B",
+                                         762069.21218, 1074043.81909, 0.000762069212179},
+                              PinnedCase{"fibres_twisting", 102, 418, 0, "C", 0.0, "C",
+                                         579.676538563, 198.568881534, 0.00335788919428}};
 
 INSTANTIATE_TEST_SUITE_P(PaperCases, PaperRegressionTest, ::testing::ValuesIn(kPinned),
                          [](const ::testing::TestParamInfo<PinnedCase>& case_info) {
@@ -153,7 +148,7 @@ TEST(PaperScreen, ResultsAreTheSameWithoutTheCapsuleScreen) {
 
 // convergence = "paper" (docs/formulation.md (2.25a)): no more Newton iterations than
 // the paper's own code needed on the same input (case 1: 215, fibres: 361), with
-// results within 1e-3 of the strict test's.
+// results within 1e-5 of the strict test's.
 TEST(PaperConvergence, NeedsNoMoreIterationsThanThePapersCode) {
   const std::pair<PinnedCase, int> cases[] = {{kPinned[0], 215}, {kPinned[4], 361}};
   for (const auto& [pinned, papers_code] : cases) {
@@ -162,8 +157,8 @@ TEST(PaperConvergence, NeedsNoMoreIterationsThanThePapersCode) {
     ASSERT_TRUE(paper.solve.converged) << paper.solve.failure;
     EXPECT_LE(paper.solve.newton_iterations, papers_code);
     EXPECT_EQ(paper.solve.substeps, pinned.substeps);
-    EXPECT_NEAR(paper.peak_reaction, pinned.peak_reaction, 1e-3 * pinned.peak_reaction);
-    EXPECT_NEAR(paper.max_penetration, pinned.max_penetration, 1e-3 * pinned.max_penetration);
+    EXPECT_NEAR(paper.peak_reaction, pinned.peak_reaction, 1e-5 * pinned.peak_reaction);
+    EXPECT_NEAR(paper.max_penetration, pinned.max_penetration, 1e-5 * pinned.max_penetration);
     RecordProperty(std::string(pinned.scene) + "_paper_iterations", paper.solve.newton_iterations);
   }
 }
