@@ -38,6 +38,10 @@ constexpr int kExitOutputFailed = 3;
 constexpr int kExitInternalError = 4;
 
 constexpr const char* kExitCodeHelp =
+    "Scene limits (checked by run and check before solving): at most 200000 elements,\n"
+    "100000 initial sub-steps and an estimated 10000 MB of VTK output per scene; raise\n"
+    "them in the scene's [limits] table (max_elements, max_substeps, max_output_mb).\n"
+    "Every number in a scene is finite and at most 1e50 in magnitude.\n\n"
     "Exit codes:\n"
     "  0  success (every run converged; check: every scene valid)\n"
     "  1  a run did not converge (its outputs hold what converged; the reason is in\n"

@@ -51,9 +51,9 @@ void apply_run_options(Scene& scene, const RunOptions& options) {
     scene.contact.formulation = entry == nullptr ? "none" : entry->name;
   }
   if (options.penalty) {
-    if (!(*options.penalty > 0.0) || !std::isfinite(*options.penalty)) {
+    if (!(*options.penalty > 0.0) || !(*options.penalty <= 1e50)) {
       throw SceneError(file, "--penalty",
-                       "expected a finite penalty > 0 (in the formulation's unit), found " +
+                       "expected a penalty in (0, 1e50] (in the formulation's unit), found " +
                            std::to_string(*options.penalty));
     }
     // The selected formulation's own penalty, in its own unit (N/m for msms and ptp).
@@ -63,6 +63,7 @@ void apply_run_options(Scene& scene, const RunOptions& options) {
     }
   }
   if (options.vtk) scene.output.vtk = *options.vtk;
+  check_output_limit(scene);
   try {
     check_contact_settings(scene.model, scene.contact);
   } catch (const ContactSettingsError& error) {

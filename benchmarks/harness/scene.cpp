@@ -3,7 +3,7 @@
 // The format is documented in benchmarks/scenes/README.md. Reading goes in
 // this order, so that names are known before they are referenced:
 //   1. syntax (toml++), unknown top-level tables
-//   2. [scene], [solver], [[material]], [[section]]
+//   2. [scene], [limits], [solver], [[material]], [[section]]
 //   3. [[beam]] (meshed with add_straight_beam / add_arc_beam)
 //   4. [[support]], [[monitor]] (node references "BEAM.start|end|<index>")
 //   5. [[step]] with its motions, waves and loads (DOF conflict checks)
@@ -76,6 +76,7 @@ struct SceneBuilder {
 
  private:
   void read_scene_table(const TableReader& root);
+  void read_limits(const TableReader& root);
   void read_solver(const TableReader& root);
   void read_materials(const TableReader& root);
   void read_sections(const TableReader& root);
@@ -98,8 +99,9 @@ struct SceneBuilder {
 void SceneBuilder::read(const toml::table& root_table) {
   const TableReader root(file, root_table, "",
                          {"scene", "solver", "material", "section", "beam", "support", "monitor",
-                          "step", "contact", "output", "reference"});
+                          "step", "contact", "output", "reference", "limits"});
   read_scene_table(root);
+  read_limits(root);
   read_solver(root);
   read_materials(root);
   read_sections(root);
@@ -140,6 +142,26 @@ void SceneBuilder::read_scene_table(const TableReader& root) {
     reader.fail_missing("name", "a string; no file name to default to");
   }
   scene.description = reader.string("description").value_or("");
+}
+
+void SceneBuilder::read_limits(const TableReader& root) {
+  const toml::table* table = root.table("limits");
+  if (table == nullptr) return;
+  const TableReader reader(file, *table, "limits",
+                           {"max_elements", "max_substeps", "max_output_mb"});
+  SceneLimits& limits = scene.limits;
+  const auto read = [&](std::string_view key, long long& value) {
+    if (const std::optional<long long> given = reader.integer(key)) {
+      if (*given < 1 || *given > SceneLimits::kCeiling) {
+        reader.fail(key, "expected an integer in [1, " + std::to_string(SceneLimits::kCeiling) +
+                             "], found " + std::to_string(*given));
+      }
+      value = *given;
+    }
+  };
+  read("max_elements", limits.max_elements);
+  read("max_substeps", limits.max_substeps);
+  read("max_output_mb", limits.max_output_mb);
 }
 
 void SceneBuilder::read_solver(const TableReader& root) {
@@ -231,6 +253,7 @@ void SceneBuilder::read_beams(const TableReader& root) {
   const std::vector<const toml::table*> tables = root.tables("beam");
   if (tables.empty()) root.fail("beam", "the scene needs at least one [[beam]]");
   Model& model = scene.model;
+  long long total_elements = 0;
   for (std::size_t i = 0; i < tables.size(); ++i) {
     const TableReader reader(file, *tables[i], indexed("beam", i),
                              {"name", "start", "end", "arc_center", "arc_axis", "arc_angle_deg",
@@ -240,8 +263,21 @@ void SceneBuilder::read_beams(const TableReader& root) {
       reader.fail("name", "beam name " + in_quotes(name) +
                               " must not contain '.' (node references are 'BEAM.start')");
     }
-    int elements = reader.bounded_integer("elements", std::nullopt, 1, 1000000);
-    if (refine != nullptr) elements = multiplied(reader, "elements", elements, *refine, 1000000);
+    int elements = reader.bounded_integer("elements", std::nullopt, 1, SceneLimits::kCeiling);
+    if (refine != nullptr) {
+      elements = multiplied(reader, "elements", elements, *refine, SceneLimits::kCeiling);
+    }
+    total_elements += elements;
+    if (total_elements > scene.limits.max_elements) {
+      reader.fail("elements",
+                  "the beams up to this one have " + std::to_string(total_elements) + " elements" +
+                      (refine != nullptr ? " (refined " + std::to_string(refine->factor) + "×)"
+                                         : std::string()) +
+                      ", above the limit of " + std::to_string(scene.limits.max_elements) +
+                      " elements in a scene; if that is intended, raise it with [limits] "
+                      "max_elements = N (at most " +
+                      std::to_string(SceneLimits::kCeiling) + ")");
+    }
 
     const std::string type_text = reader.string("element_type").value_or("quadratic");
     if (type_text != "linear" && type_text != "quadratic") {
@@ -536,6 +572,7 @@ void SceneBuilder::read_steps(const TableReader& root) {
   if (tables.empty()) root.fail("step", "the scene needs at least one [[step]]");
   Model& model = scene.model;
   double previous_end_time = 0.0;
+  long long total_substeps = 0;
   for (std::size_t i = 0; i < tables.size(); ++i) {
     const TableReader reader(
         file, *tables[i], indexed("step", i),
@@ -559,9 +596,22 @@ void SceneBuilder::read_steps(const TableReader& root) {
                                " (strictly increasing), found " + format_number(step.end_time));
     }
     previous_end_time = step.end_time;
-    step.substeps = reader.bounded_integer("substeps", std::nullopt, 1, 10000000);
+    step.substeps = reader.bounded_integer("substeps", std::nullopt, 1, SceneLimits::kCeiling);
     if (substeps != nullptr) {
-      step.substeps = multiplied(reader, "substeps", step.substeps, *substeps, 10000000);
+      step.substeps =
+          multiplied(reader, "substeps", step.substeps, *substeps, SceneLimits::kCeiling);
+    }
+    total_substeps += step.substeps;
+    if (total_substeps > scene.limits.max_substeps) {
+      reader.fail(
+          "substeps",
+          "the steps up to this one have " + std::to_string(total_substeps) + " sub-steps" +
+              (substeps != nullptr ? " (sub-steps × " + std::to_string(substeps->factor) + ")"
+                                   : std::string()) +
+              ", above the limit of " + std::to_string(scene.limits.max_substeps) +
+              " sub-steps in a scene; if that is intended, raise it with [limits] "
+              "max_substeps = N (at most " +
+              std::to_string(SceneLimits::kCeiling) + ")");
     }
     step.adaptive = reader.boolean("adaptive", true);
     step.max_bisections = reader.bounded_integer("max_bisections", 10, 0, 60);
@@ -713,7 +763,15 @@ void SceneBuilder::read_contact(const TableReader& root) {
       } else if (node.is_integer()) {
         value.value = static_cast<long long>(node.as_integer()->get());
       } else if (node.is_floating_point()) {
-        value.value = node.as_floating_point()->get();
+        const double number = node.as_floating_point()->get();
+        if (!std::isfinite(number) || std::abs(number) > kMaxMagnitude) {
+          throw SceneError(
+              file, "contact." + entry.name + "." + std::string(key.str()),
+              (std::isfinite(number) ? magnitude_message(number)
+                                     : "expected a finite number, found " + format_number(number)) +
+                  line_suffix(node.source()));
+        }
+        value.value = number;
       } else if (node.is_string()) {
         value.value = node.as_string()->get();
       } else {
@@ -909,6 +967,34 @@ Scene parse_scene(const std::string& toml_text, const std::string& file,
                          " set in scene " + file + "]" + with_origin_line(*cause->origin));
   }
   return std::move(builder.scene);
+}
+
+double estimated_vtk_output_mb(const Model& model, const OutputSettings& output) {
+  if (!output.vtk) return 0.0;
+  double substeps = 0.0;
+  for (const LoadStep& step : model.steps) substeps += step.substeps;
+  const double files = std::floor(substeps / std::max(1, output.vtk_every)) + 1.0;
+  const double elements = static_cast<double>(model.elements.size());
+  const double points = elements * (output.surface_points_zeta + 1.0) * output.surface_points_theta;
+  const double cells = elements * output.surface_points_zeta * output.surface_points_theta;
+  return files * (120.0 * points + 40.0 * cells) / 1e6;
+}
+
+void check_output_limit(const Scene& scene) {
+  const double estimate = estimated_vtk_output_mb(scene.model, scene.output);
+  if (estimate <= static_cast<double>(scene.limits.max_output_mb)) return;
+  throw SceneError(
+      scene.source.string(), "limits.max_output_mb",
+      "the VTK output is estimated at " + format_number(std::ceil(estimate)) + " MB (" +
+          std::to_string(scene.model.elements.size()) + " elements × " +
+          std::to_string(scene.output.surface_points_zeta) + " × " +
+          std::to_string(scene.output.surface_points_theta) +
+          " surface points per element, one file every " + std::to_string(scene.output.vtk_every) +
+          " sub-steps), above the limit of " + std::to_string(scene.limits.max_output_mb) +
+          " MB; set [output] vtk = false (or run with --no-vtk), raise vtk_every, lower "
+          "surface_points_theta or surface_points_zeta, or if that is intended raise the "
+          "limit with [limits] max_output_mb = N (at most " +
+          std::to_string(SceneLimits::kCeiling) + ")");
 }
 
 Scene read_scene(const std::filesystem::path& file, const SceneOverrides& overrides) {

@@ -37,6 +37,16 @@ struct OutputSettings {
   int surface_points_zeta = 4;    ///< per element
 };
 
+/// Size limits checked before solving, so that a typo (elements = 1000000000,
+/// surface_points_theta = 24000) is rejected instead of exhausting memory, time or
+/// disk. Raised per scene in its [limits] table (benchmarks/scenes/README.md).
+struct SceneLimits {
+  static constexpr long long kCeiling = 1000000000;  ///< no limit can be raised above it
+  long long max_elements = 200000;                   ///< elements of all beams (after --refine)
+  long long max_substeps = 100000;  ///< initial sub-steps of all steps (after factors)
+  long long max_output_mb = 10000;  ///< estimated size of the VTK output [MB]
+};
+
 /// An expected value of a monitored quantity at the end of the run (validation
 /// scenes): |computed − value| / scale ≤ tolerance, scale defaulting to |value|.
 struct ReferenceValue {
@@ -56,8 +66,18 @@ struct Scene {
   Model model;
   ContactSettings contact;
   OutputSettings output;
+  SceneLimits limits;
   std::vector<ReferenceValue> references;
 };
+
+/// Estimated size of the VTK output of a scene in MB (0 when [output] vtk = false):
+/// one file per vtk_every initial sub-steps, each holding the tessellated surface
+/// of every element (about 160 bytes per surface point with its cell).
+double estimated_vtk_output_mb(const Model& model, const OutputSettings& output);
+
+/// Throws SceneError (key limits.max_output_mb) when the scene's VTK output, as it
+/// stands now (after --no-vtk), exceeds scene.limits.max_output_mb.
+void check_output_limit(const Scene& scene);
 
 /// Where an override comes from, for messages: a suite file and the key of its
 /// sweep ("runs[0].sweep.penalty", line 12), or "command line" and the option.

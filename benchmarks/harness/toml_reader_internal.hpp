@@ -22,11 +22,25 @@
 
 namespace bc::toml_input {
 
+/// Largest magnitude of any number in an input file. With every coordinate, length,
+/// modulus and penalty at most 1e50, a product of up to six of them (a squared
+/// distance times a squared semi-axis times a penalty, the corners of an inflated
+/// bounding box, E I = E a³ b) stays below the largest double (≈ 1.8e308): squared
+/// distances, bounding boxes and section stiffnesses of accepted input are finite.
+inline constexpr double kMaxMagnitude = 1e50;
+
 inline std::string format_number(double value) {
   std::ostringstream out;
   out.precision(10);
   out << value;
   return out.str();
+}
+
+/// "expected ..." text of a number above kMaxMagnitude.
+inline std::string magnitude_message(double value) {
+  return "expected a number of magnitude at most " + format_number(kMaxMagnitude) +
+         " (larger values overflow the contact search and the element kernels), found " +
+         format_number(value);
 }
 
 inline std::string in_quotes(std::string_view text) { return "'" + std::string(text) + "'"; }
@@ -231,6 +245,7 @@ class TableReader {
       fail(key, "expected a number, found " + type_name(node));
     }
     if (!std::isfinite(value)) fail(key, "expected a finite number, found " + format_number(value));
+    if (std::abs(value) > kMaxMagnitude) fail(key, magnitude_message(value));
     return value;
   }
 

@@ -890,6 +890,124 @@ TEST(SceneErrors, ContactSettings) {
   EXPECT_NO_THROW(parse_scene(kBase + "\n[contact]\nformulation = \"none\"\n", "ok.toml"));
 }
 
+// Magnitudes that would overflow squared distances or the broad phase's inflated
+// bounding boxes (a margin of 1e154, a semi-axis of 1e300 crashed FCL) are rejected
+// with the bound in the message; 1e50 itself is accepted.
+TEST(SceneLimits, MagnitudesAboveTheBoundAreRejected) {
+  expect_scene_error(replaced(kBase, "a = 0.1", "a = 1e300"), "section[0].a",
+                     "magnitude at most 1e+50");
+  expect_scene_error(replaced(kBase, "a = 0.1", "a = 1e300"), "section[0].a", "found 1e+300");
+  expect_scene_error(replaced(kBase, "start = [0.0, 0.0, 0.0]", "start = [0.0, -2e50, 0.0]"),
+                     "beam[0].start", "magnitude at most");
+  expect_scene_error(replaced(kBase, "force = [0.0, 0.0, 1.0]", "force = [0.0, 0.0, 1e51]"),
+                     "step[0].load[0].force", "magnitude at most");
+  const std::string msms = kBase + "\n[contact]\nformulation = \"msms\"\n";
+  expect_scene_error(msms + "penalty = 1e9\nmargin = 1e154\n", "contact.margin", "found 1e+154");
+  expect_scene_error(msms + "penalty = 1e60\n", "contact.penalty", "magnitude at most");
+  // A formulation's own table (read as raw values) gets the same bound and the line.
+  expect_scene_error(msms + "\n[contact.msms]\npenalty = 1e200\n", "contact.msms.penalty",
+                     "found 1e+200 (line");
+  expect_scene_error(msms + "\n[contact.msms]\npenalty = inf\n", "contact.msms.penalty",
+                     "expected a finite number");
+  const Scene at_bound = parse_scene(msms + "penalty = 1e9\nmargin = 1e50\n", "ok.toml");
+  EXPECT_EQ(at_bound.contact.margin, 1e50);
+}
+
+TEST(SceneLimits, ElementCountAboveTheLimitNamesTheKeyAndHowToRaiseIt) {
+  const std::string two_beams = kBase +
+                                "\n[[beam]]\nname = \"B2\"\nstart = [0.0, 1.0, 0.0]\n"
+                                "end = [1.0, 1.0, 0.0]\nelements = 199997\nsection = \"s\"\n"
+                                "material = \"m\"\n";
+  // 4 + 199996 = 200000 elements: at the default limit.
+  EXPECT_EQ(SceneLimits{}.max_elements, 200000);
+  const std::string at_limit = replaced(two_beams, "elements = 199997", "elements = 199996");
+  EXPECT_EQ(parse_scene(at_limit + "\n[output]\nvtk = false\n", "ok.toml").model.elements.size(),
+            200000u);
+  // One more: reported at the beam that crosses the limit, with the way to raise it.
+  expect_scene_error(two_beams, "beam[1].elements", "200001 elements");
+  expect_scene_error(two_beams, "beam[1].elements", "above the limit of 200000");
+  expect_scene_error(two_beams, "beam[1].elements", "[limits] max_elements = N");
+  const Scene raised = parse_scene(
+      two_beams + "\n[limits]\nmax_elements = 200001\n\n[output]\nvtk = false\n", "ok.toml");
+  EXPECT_EQ(raised.model.elements.size(), 200001u);
+  EXPECT_EQ(raised.limits.max_elements, 200001);
+  // A refinement that crosses the limit says so.
+  SceneOverrides refine;
+  refine.refine = SceneOverrides::Factor{2, OverrideOrigin{"command line", "--refine", 0}};
+  try {
+    parse_scene(replaced(kBase, "elements = 4", "elements = 100001"), "inline.toml", refine);
+    ADD_FAILURE() << "no SceneError for 200002 refined elements";
+  } catch (const SceneError& error) {
+    EXPECT_EQ(error.key(), "beam[0].elements");
+    EXPECT_THAT(error.what(), HasSubstr("200002 elements (refined 2×)"));
+  }
+  // The per-beam ceiling cannot be raised.
+  expect_scene_error(replaced(kBase, "elements = 4", "elements = 1000000001"), "beam[0].elements",
+                     "[1, 1000000000]");
+}
+
+TEST(SceneLimits, SubstepsAboveTheLimit) {
+  EXPECT_EQ(SceneLimits{}.max_substeps, 100000);
+  const std::string two_steps =
+      kBase + "\n[[step]]\nname = \"s2\"\nend_time = 2.0\nsubsteps = 99999\n";
+  EXPECT_NO_THROW(
+      parse_scene(replaced(two_steps, "substeps = 99999", "substeps = 99998"), "ok.toml"));
+  expect_scene_error(two_steps, "step[1].substeps", "100001 sub-steps");
+  expect_scene_error(two_steps, "step[1].substeps", "[limits] max_substeps = N");
+  EXPECT_NO_THROW(parse_scene(two_steps + "\n[limits]\nmax_substeps = 100001\n", "ok.toml"));
+  SceneOverrides factor;
+  factor.substeps = SceneOverrides::Factor{50001, OverrideOrigin{"command line", "--x", 0}};
+  try {
+    parse_scene(kBase, "inline.toml", factor);
+    ADD_FAILURE() << "no SceneError for 100002 sub-steps";
+  } catch (const SceneError& error) {
+    EXPECT_EQ(error.key(), "step[0].substeps");
+    EXPECT_THAT(error.what(), HasSubstr("100002 sub-steps (sub-steps × 50001)"));
+  }
+}
+
+TEST(SceneLimits, LimitsTableIsValidated) {
+  expect_scene_error(kBase + "\n[limits]\nmax_element = 10\n", "limits.max_element",
+                     "did you mean 'max_elements'?");
+  expect_scene_error(kBase + "\n[limits]\nmax_elements = 0\n", "limits.max_elements",
+                     "expected an integer in [1, 1000000000], found 0");
+  expect_scene_error(kBase + "\n[limits]\nmax_output_mb = 1e3\n", "limits.max_output_mb",
+                     "expected an integer");
+  // A lowered limit applies too.
+  expect_scene_error(kBase + "\n[limits]\nmax_elements = 3\n", "beam[0].elements",
+                     "above the limit of 3");
+}
+
+TEST(SceneLimits, EstimatedVtkOutputAboveTheLimit) {
+  // 4 elements × 5 stations × 24 points (120 B) + 4 × 4 × 24 cells (40 B) = 72960 B per
+  // file; 2 sub-steps: 3 files.
+  Scene scene = parse_scene(kBase, "inline.toml");
+  EXPECT_NEAR(estimated_vtk_output_mb(scene.model, scene.output), 3 * 72960 / 1e6, 1e-12);
+  EXPECT_NO_THROW(check_output_limit(scene));
+  // surface_points_theta = 24000 instead of 24 on 100 000 elements: about 1.8 TB per
+  // file, 3 files.
+  Scene typo = parse_scene(replaced(kBase, "elements = 4", "elements = 100000") +
+                               "\n[output]\nsurface_points_theta = 24000\n",
+                           "inline.toml");
+  EXPECT_GT(estimated_vtk_output_mb(typo.model, typo.output), 5e6);
+  try {
+    check_output_limit(typo);
+    ADD_FAILURE() << "no SceneError for the output estimate";
+  } catch (const SceneError& error) {
+    EXPECT_EQ(error.key(), "limits.max_output_mb");
+    EXPECT_EQ(error.file(), "inline.toml");
+    EXPECT_THAT(error.what(), HasSubstr("above the limit of 10000 MB"));
+    EXPECT_THAT(error.what(), HasSubstr("--no-vtk"));
+    EXPECT_THAT(error.what(), HasSubstr("[limits] max_output_mb = N"));
+  }
+  typo.output.vtk = false;
+  EXPECT_EQ(estimated_vtk_output_mb(typo.model, typo.output), 0.0);
+  EXPECT_NO_THROW(check_output_limit(typo));
+  typo.output.vtk = true;
+  typo.limits.max_output_mb = 6000000;
+  EXPECT_NO_THROW(check_output_limit(typo));
+}
+
 TEST(SceneErrors, MissingFileAndNoBeams) {
   try {
     read_scene(kScenesDir / "does_not_exist.toml");
