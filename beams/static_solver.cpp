@@ -190,6 +190,7 @@ double model_size(const Model& model) {
 
 struct AttemptOutcome {
   bool converged = false;
+  bool nonfinite = false;  ///< failed on a NaN/Inf residual, tangent or state
   int iterations = 0;
   std::string failure;
 };
@@ -236,6 +237,7 @@ class Solver {
       if (observer_.on_attempt) observer_.on_attempt(result_.substeps, new_time, step.name);
       const AttemptOutcome outcome = attempt(step, constraints, dt_try / span, new_time);
       result_.newton_iterations += outcome.iterations;
+      if (outcome.nonfinite) ++result_.nonfinite_attempts;
       if (outcome.converged) {
         finish_substep(constraints, new_time, outcome.iterations, pending_bisections);
         pending_bisections = 0;
@@ -311,6 +313,7 @@ class Solver {
       }
       const Eigen::VectorXd& residual = assembly_.residual();
       if (!residual.allFinite()) {
+        outcome.nonfinite = true;
         outcome.failure = "non-finite residual";
         return outcome;
       }
@@ -337,9 +340,19 @@ class Solver {
         outcome.failure = message.str();
         return outcome;
       }
+      if (!tangent_finite()) {
+        outcome.nonfinite = true;
+        outcome.failure = "non-finite tangent";
+        return outcome;
+      }
       Eigen::VectorXd delta;
       if (!solve_increment(constraints, delta)) {
         outcome.failure = "singular tangent";
+        return outcome;
+      }
+      if (!delta.allFinite()) {
+        outcome.nonfinite = true;
+        outcome.failure = "non-finite state (Newton increment)";
         return outcome;
       }
       outcome.iterations = iteration + 1;
@@ -353,6 +366,12 @@ class Solver {
         return outcome;
       }
     }
+  }
+
+  bool tangent_finite() const {
+    const auto& triplets = assembly_.triplets();
+    return std::all_of(triplets.begin(), triplets.end(),
+                       [](const auto& t) { return std::isfinite(t.value()); });
   }
 
   bool rotations_within_step_limit() const {

@@ -13,7 +13,9 @@
 // of the element forces, with E A the largest section stiffness, X the model size and
 // h the shortest element). A sub-step fails on NaN/Inf, on the iteration cap, on a
 // failed force contribution, on a singular tangent or on a rotation step above 0.9π
-// (1.8).
+// (1.8). NaN/Inf is looked for in the residual, the tangent and the Newton increment
+// (the state it would produce) of every iteration; such an attempt is bisected like
+// any failed one, counted in SolveResult::nonfinite_attempts and named in the failure.
 #pragma once
 
 #include <functional>
@@ -52,11 +54,12 @@ struct NodeReaction {
 
 struct SolveResult {
   bool converged = false;
-  int substeps = 0;           ///< converged sub-steps
-  int bisections = 0;         ///< total
-  int newton_iterations = 0;  ///< total over all attempts
-  double final_time = 0.0;    ///< time of the last converged sub-step
-  std::string failure;        ///< empty when converged
+  int substeps = 0;            ///< converged sub-steps
+  int bisections = 0;          ///< total
+  int newton_iterations = 0;   ///< total over all attempts
+  int nonfinite_attempts = 0;  ///< attempts abandoned on a NaN/Inf residual, tangent or state
+  double final_time = 0.0;     ///< time of the last converged sub-step
+  std::string failure;         ///< empty when converged
   double linear_solve_time_s = 0.0;
   double assembly_time_s = 0.0;
   double contact_time_s = 0.0;

@@ -398,6 +398,7 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   summary["converged"] = result.converged;
   summary["substeps"] = result.substeps;
   summary["bisections"] = result.bisections;
+  summary["nonfinite_attempts"] = result.nonfinite_attempts;
   summary["newton_iterations"] = result.newton_iterations;
   summary["wall_time_s"] = finite_or_null(wall_time_s);
   summary["output_time_s"] = finite_or_null(output_time_s_);

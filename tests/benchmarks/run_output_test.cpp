@@ -1,7 +1,8 @@
 // Tests of the run recorder (benchmarks/harness/run_output.hpp): the CSV headers
 // and rows, monitor values, summary.json, the dropping and counting of non-finite
 // values, the VTU tessellation of the beam surfaces (docs/formulation.md (3.6)) and the
-// atomic writing of every file.
+// atomic writing of every file; a NaN injected into the solve is bisected, reported
+// and never written.
 #include "benchmarks/harness/run_output.hpp"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "beams/force_contribution.hpp"
+#include "beams/static_solver.hpp"
+#include "benchmarks/harness/scene.hpp"
 #include "tests/test_support.hpp"
 
 namespace bc {
@@ -697,6 +701,142 @@ TEST(RunRecorder, RejectsMisuse) {
   recorder.finish(converged_result(0, 0.0), nullptr, 0.1);
   EXPECT_THROW(recorder.record_iteration({1, 1.0, 1, 0.0, 0.0}), std::logic_error);
   EXPECT_THROW(recorder.finish(converged_result(0, 0.0), nullptr, 0.1), std::logic_error);
+}
+
+// ---------------------------------------------------------------------------
+// NaN/Inf injected into the solve (beams/static_solver.hpp): a force contribution
+// that puts a NaN into the residual or the tangent of chosen sub-step attempts.
+
+enum class Poison { residual, tangent };
+
+class NanInjection : public ForceContribution {
+ public:
+  /// Poisons every evaluation of attempts first_attempt..last_attempt (1-based).
+  NanInjection(Poison where, int first_attempt, int last_attempt)
+      : where_(where), first_(first_attempt), last_(last_attempt) {}
+
+  void begin_substep(const Model&, const ModelState&) override { ++attempt_; }
+  bool assemble(const Model& model, const ModelState&, SystemAssembly& assembly) override {
+    if (attempt_ < first_ || attempt_ > last_) return true;
+    ++poisoned_;
+    const int tip = kDofsPerNode * (static_cast<int>(model.nodes.size()) - 1);
+    const std::array<int, 1> dof{tip + 2};
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    Eigen::VectorXd r(1);
+    Eigen::MatrixXd k(1, 1);
+    r << (where_ == Poison::residual ? nan : 0.0);
+    k << (where_ == Poison::tangent ? nan : 0.0);
+    assembly.add(dof, r, k);
+    return true;
+  }
+  void commit(const Model&, const ModelState&) override {}
+  void rollback() override {}
+
+  int attempts() const { return attempt_; }
+  int poisoned() const { return poisoned_; }
+
+ private:
+  Poison where_;
+  int first_, last_;
+  int attempt_ = 0;
+  int poisoned_ = 0;
+};
+
+struct InjectedRun {
+  SolveResult result;
+  double tip_uz = 0.0;
+  nlohmann::json summary;
+  fs::path dir;
+};
+
+/// The tip-loaded cantilever (validation scene, one sub-step, adaptive) solved with
+/// `contribution` and recorded as `beamcontact run` records it.
+InjectedRun run_cantilever(ForceContribution* contribution, const std::string& name) {
+  Scene scene = read_scene(scene_path("validation/cantilever_tip_load.toml"));
+  InjectedRun run;
+  run.dir = fresh_directory(name);
+  RunRecorder recorder(scene, run.dir, "none");
+  SolveObserver observer;
+  observer.on_iteration = [&](const NewtonRecord& record) { recorder.record_iteration(record); };
+  observer.on_substep = [&](const SubstepRecord& record, const ModelState& state,
+                            const std::vector<NodeReaction>& reactions) {
+    recorder.record_substep(record, state, reactions, {});
+  };
+  ModelState state = initial_state(scene.model);
+  run.result = solve_static(scene.model, state, contribution, observer);
+  recorder.finish(run.result, nullptr, 0.5);
+  EXPECT_EQ(recorder.nonfinite_values_dropped(), 0);
+  const int tip = static_cast<int>(scene.model.nodes.size()) - 1;
+  run.tip_uz = total_displacement(scene.model, state, tip).z();
+  run.summary = nlohmann::json::parse(read_text(run.dir / "summary.json"));
+  return run;
+}
+
+void expect_no_nonfinite_in_any_file(const fs::path& dir) {
+  int files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    ++files;
+    EXPECT_EQ(count_nonfinite_tokens(read_text(entry.path())), 0) << entry.path();
+  }
+  EXPECT_EQ(files, 4);  // summary.json, newton.csv, steps.csv, monitors.csv (vtk = false)
+}
+
+TEST(NonFiniteInjection, NanInTheResidualOfOneAttemptIsBisectedAndReported) {
+  const InjectedRun clean = run_cantilever(nullptr, "inject_clean");
+  ASSERT_TRUE(clean.result.converged);
+  EXPECT_EQ(clean.result.bisections, 0);
+  EXPECT_EQ(clean.result.nonfinite_attempts, 0);
+  EXPECT_EQ(clean.summary.at("nonfinite_attempts").get<int>(), 0);
+
+  // The whole step in one sub-step is attempt 1: poisoned. Its halves converge.
+  NanInjection injection(Poison::residual, 1, 1);
+  const InjectedRun run = run_cantilever(&injection, "inject_residual");
+  EXPECT_EQ(injection.poisoned(), 1);  // detected at the first evaluation
+  ASSERT_TRUE(run.result.converged) << run.result.failure;
+  EXPECT_EQ(run.result.bisections, 1);
+  EXPECT_EQ(run.result.nonfinite_attempts, 1);
+  EXPECT_EQ(run.result.substeps, 2);
+  EXPECT_EQ(injection.attempts(), 3);
+  // The same answer as without the NaN: -1.023557270e-4 m (scene comment).
+  EXPECT_NEAR(run.tip_uz, clean.tip_uz, 1e-12);
+  EXPECT_NEAR(run.tip_uz, -1.0235e-4, 1e-7);
+  EXPECT_EQ(run.summary.at("nonfinite_attempts").get<int>(), 1);
+  EXPECT_EQ(run.summary.at("bisections").get<int>(), 1);
+  EXPECT_TRUE(run.summary.at("converged").get<bool>());
+  EXPECT_EQ(run.summary.at("nonfinite_values_dropped").get<long>(), 0);
+  const std::vector<std::string> steps = read_lines(run.dir / "steps.csv");
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(split_csv(steps[1])[4], "1");  // the first sub-step needed one bisection
+  expect_no_nonfinite_in_any_file(run.dir);
+}
+
+TEST(NonFiniteInjection, NanInTheTangentIsBisectedAndReported) {
+  // Attempts 1 and 2 (the whole step, then its first half) are poisoned: two bisections.
+  NanInjection injection(Poison::tangent, 1, 2);
+  const InjectedRun run = run_cantilever(&injection, "inject_tangent");
+  ASSERT_TRUE(run.result.converged) << run.result.failure;
+  EXPECT_EQ(run.result.bisections, 2);
+  EXPECT_EQ(run.result.nonfinite_attempts, 2);
+  EXPECT_NEAR(run.tip_uz, -1.0235e-4, 1e-7);
+  EXPECT_EQ(run.summary.at("nonfinite_attempts").get<int>(), 2);
+  expect_no_nonfinite_in_any_file(run.dir);
+}
+
+TEST(NonFiniteInjection, PersistentNanStopsAfterTheBisectionsWithTheReason) {
+  NanInjection injection(Poison::tangent, 1, 1000);
+  const InjectedRun run = run_cantilever(&injection, "inject_always");
+  EXPECT_FALSE(run.result.converged);
+  // max_bisections = 10 (default): the attempt and its 10 bisections all fail.
+  EXPECT_EQ(run.result.bisections, 10);
+  EXPECT_EQ(run.result.nonfinite_attempts, 11);
+  EXPECT_EQ(run.result.substeps, 0);
+  EXPECT_NE(run.result.failure.find("non-finite tangent"), std::string::npos) << run.result.failure;
+  EXPECT_NE(run.result.failure.find("after 10 bisections"), std::string::npos);
+  EXPECT_FALSE(run.summary.at("converged").get<bool>());
+  EXPECT_EQ(run.summary.at("nonfinite_attempts").get<int>(), 11);
+  EXPECT_EQ(run.summary.at("failure").get<std::string>(), run.result.failure);
+  expect_no_nonfinite_in_any_file(run.dir);
 }
 
 }  // namespace
