@@ -144,6 +144,20 @@ void prepare_run_folder(const fs::path& run_dir) {
   create_output_folder(run_dir);
 }
 
+/// Remove the record folders of runs that are not in `keep` (an earlier, different
+/// selection of runs).
+void remove_records_except(const fs::path& records_dir, const std::set<std::string>& keep) {
+  std::error_code error;
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::directory_iterator(records_dir, error)) {
+    if (keep.count(entry.path().filename().string()) == 0) stale.push_back(entry.path());
+  }
+  for (const fs::path& folder : stale) {
+    fs::remove_all(folder, error);
+    if (error) throw OutputError("cannot remove " + folder.string() + ": " + error.message());
+  }
+}
+
 /// The last non-empty lines of a log, joined.
 std::string log_tail(const fs::path& log, std::size_t lines = 3) {
   std::istringstream in(read_text_file(log));
@@ -481,10 +495,9 @@ int run_bench(const BenchOptions& options) {
 
   create_output_folder(out);
   create_output_folder(runs_dir);
+  // The records of the last complete bench stay until this one has replaced them, so
+  // that a bench killed midway leaves the earlier tables and records readable.
   const fs::path records_dir = out / "records";
-  std::error_code error;
-  fs::remove_all(records_dir, error);
-  if (error) throw OutputError("cannot clear " + records_dir.string() + ": " + error.message());
   create_output_folder(records_dir);
 
   // Reused runs first, then the others at most `jobs` at a time.
@@ -579,8 +592,13 @@ int run_bench(const BenchOptions& options) {
                {"expansion_hash", selection.expansion_hash},
                {"all_runs", selection.all_names}};
   json here = json::array();
-  for (const SuiteRun& run : selection.runs) here.push_back(run.name);
+  std::set<std::string> names;
+  for (const SuiteRun& run : selection.runs) {
+    here.push_back(run.name);
+    names.insert(run.name);
+  }
   info["runs_here"] = here;
+  remove_records_except(records_dir, names);
   return write_outputs(out, info, options.figures);
 }
 

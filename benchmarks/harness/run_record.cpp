@@ -336,6 +336,11 @@ json make_run_record(const SuiteRun& run, const fs::path& run_dir, const RunProc
 
 void store_run_record(const json& record, const fs::path& run_dir, const fs::path& records_dir) {
   const fs::path folder = records_dir / record.at("name").get<std::string>();
+  // record.json goes last: a folder without one (a bench killed while storing it) is
+  // not a record (load_run_records skips it), and no stale file outlives a rerun.
+  std::error_code error;
+  fs::remove_all(folder, error);
+  if (error) throw OutputError("cannot clear " + folder.string() + ": " + error.message());
   create_output_folder(folder);
   for (const char* file : {"summary.json", "steps.csv", "monitors.csv", "contacts.csv"}) {
     if (fs::is_regular_file(run_dir / file)) {

@@ -5,10 +5,13 @@
 // sweeps expand to the expected runs with their overrides applied; shards are
 // disjoint and cover the suite; runs are reused unless --force; merged shards give
 // the tables of the unsharded run; a run that cannot converge is listed and exits
-// with 1; runs.csv, README.md, table.tex and the figures are written, without NaN.
+// with 1; runs.csv, README.md, table.tex and the figures are written, without NaN; a
+// bench killed with SIGKILL midway leaves the earlier tables, records and finished runs
+// readable, and rerunning it reuses the finished runs and completes.
 // Tiny scenes and suites live in a temporary data folder (BEAMCONTACT_DATA_DIR).
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,17 +19,21 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "benchmarks/harness/analytic.hpp"
+#include "benchmarks/harness/run_record_internal.hpp"
 #include "benchmarks/harness/scene.hpp"
 #include "benchmarks/harness/suite.hpp"
 #include "benchmarks/harness/suite_tables_internal.hpp"
@@ -197,6 +204,31 @@ class BenchSandbox {
   fs::path suite(const std::string& name, const std::string& text) const {
     write_text(data() / "suites" / (name + ".toml"), text);
     return data() / "suites" / (name + ".toml");
+  }
+
+  /// Starts `beamcontact ARGS` in the working folder in a process group of its own
+  /// (so that a test can kill it with its children) and returns its pid.
+  pid_t start(const std::vector<std::string>& args) const {
+    std::vector<std::string> argv_text{kBinary};
+    argv_text.insert(argv_text.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& arg : argv_text) argv.push_back(arg.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addchdir_np(&actions, work().c_str());
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attributes, 0);
+    pid_t child = -1;
+    if (posix_spawn(&child, argv[0], &actions, &attributes, argv.data(), environ) != 0) child = -1;
+    posix_spawnattr_destroy(&attributes);
+    posix_spawn_file_actions_destroy(&actions);
+    return child;
   }
 
   /// `beamcontact ARGS` in the working folder (argument vector, no shell).
@@ -761,6 +793,103 @@ TEST(BenchCommandTest, TheProgressBarIsShownOnlyOnATerminal) {
   EXPECT_NE(shown.find("elapsed 0:"), std::string::npos) << shown;
   EXPECT_NE(shown.find("ETA "), std::string::npos) << shown;
   EXPECT_EQ(shown.find("[1/5] "), std::string::npos) << shown;
+}
+
+/// The run folders under `runs` with their harness.json's modification time (the
+/// file the harness writes last, once the run's process has ended), or nothing.
+std::map<std::string, std::optional<fs::file_time_type>> finished_runs(const fs::path& runs) {
+  std::map<std::string, std::optional<fs::file_time_type>> result;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(runs, error)) {
+    if (!entry.is_directory()) continue;
+    const fs::path harness = entry.path() / "harness.json";
+    std::optional<fs::file_time_type> time;
+    if (fs::is_regular_file(harness, error)) time = fs::last_write_time(harness, error);
+    result[entry.path().filename().string()] = time;
+  }
+  return result;
+}
+
+std::size_t reused_lines(const std::string& out) {
+  std::size_t reused = 0;
+  for (const std::string& line : lines_of(out)) reused += line.ends_with("(reused)") ? 1 : 0;
+  return reused;
+}
+
+TEST(BenchCommandTest, ABenchKilledMidwayKeepsEarlierResultsAndARerunResumes) {
+  const BenchSandbox sandbox;
+  // Three runs of about a second each, one at a time: 4000 equal sub-steps.
+  std::string slow = rod_scene();
+  slow.replace(slow.find("name = \"rod\"\n\n[[material]]"), 12, "name = \"slow\"");
+  slow.replace(slow.find("substeps = 2"), 12, "substeps = 4000\nadaptive = false");
+  sandbox.scene("tiny/slow.toml", slow);
+  sandbox.suite(
+      "killed",
+      "[[runs]]\nscenes = [\"tiny/slow.toml\"]\n\n  [runs.sweep]\n  refine = [1, 2, 3]\n");
+  const std::vector<std::string> args{"bench", "killed", "--jobs", "1", "--no-figures"};
+  const CliRun complete = sandbox.run(args);
+  ASSERT_EQ(complete.exit_code, 0) << complete.out << complete.err;
+  const fs::path results = sandbox.work() / "results/killed";
+  const fs::path runs = sandbox.work() / "runs/killed";
+  std::map<std::string, std::string> tables;
+  for (const char* file : {"runs.csv", "README.md", "table.tex", "suite.json"}) {
+    tables[file] = read_text(results / file);
+    ASSERT_FALSE(tables[file].empty()) << file;
+  }
+  const auto before = finished_runs(runs);
+  ASSERT_EQ(before.size(), 3u);
+
+  // Run everything again (--force) and kill the bench and its runs with SIGKILL as soon
+  // as the first run of this bench has finished and the second has started (its folder
+  // cleared: no harness.json).
+  std::vector<std::string> forced = args;
+  forced.push_back("--force");
+  const pid_t bench = sandbox.start(forced);
+  ASSERT_GT(bench, 0);
+  bool first_finished = false;
+  bool second_started = false;
+  for (int poll = 0; poll < 60000 && !(first_finished && second_started); ++poll) {
+    for (const auto& [name, time] : finished_runs(runs)) {
+      if (time && before.count(name) && time != before.at(name)) first_finished = true;
+      if (first_finished && !time) second_started = true;
+    }
+    if (!(first_finished && second_started)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  kill(-bench, SIGKILL);
+  int status = 0;
+  waitpid(bench, &status, 0);
+  ASSERT_TRUE(first_finished && second_started) << "no run finished within 120 s";
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the bench ended first";
+
+  // The earlier tables are untouched; every record and every finished run parses.
+  for (const auto& [file, text] : tables) EXPECT_EQ(read_text(results / file), text) << file;
+  const std::vector<nlohmann::json> records = load_run_records(results / "records");
+  EXPECT_EQ(records.size(), 3u);
+  const auto after = finished_runs(runs);
+  std::size_t finished = 0;
+  for (const auto& [name, time] : after) {
+    if (!time) continue;
+    ++finished;
+    const nlohmann::json summary = nlohmann::json::parse(read_text(runs / name / "summary.json"));
+    EXPECT_TRUE(summary.at("converged").get<bool>()) << name;
+    EXPECT_EQ(summary.at("substeps").get<int>(), 4000) << name;
+    EXPECT_NO_THROW(nlohmann::json::parse(read_text(runs / name / "harness.json"))) << name;
+  }
+  EXPECT_GE(finished, 1u);
+  EXPECT_LT(finished, 3u) << "the kill came after the last run";
+
+  // A rerun reuses every finished run, runs the interrupted one and writes the tables.
+  const CliRun resumed = sandbox.run(args);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  EXPECT_EQ(reused_lines(resumed.out), finished) << resumed.out;
+  const auto rows = read_runs_csv(results / "runs.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  for (const auto& row : rows) EXPECT_EQ(row.at("status"), "converged") << row.at("run");
+  EXPECT_EQ(load_run_records(results / "records").size(), 3u);
+  for (const auto& [name, time] : finished_runs(runs)) EXPECT_TRUE(time.has_value()) << name;
+  expect_no_nonfinite_under(sandbox.work());
 }
 
 TEST(BenchCommandTest, ARunThatCannotConvergeIsListedAndExitsWithOne) {
