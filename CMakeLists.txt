@@ -21,6 +21,7 @@ endif()
 option(BEAMCONTACT_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(BEAMCONTACT_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(BEAMCONTACT_WERROR "Treat warnings in the project's own code as errors (CI turns it on)" OFF)
+option(BEAMCONTACT_FUZZ "Build the libFuzzer target of the scene reader (clang only)" OFF)
 set(BEAMCONTACT_SANITIZE "" CACHE STRING
     "Sanitizers for every project target: empty, address, undefined or address,undefined")
 
@@ -53,6 +54,15 @@ if(BEAMCONTACT_SANITIZE)
   target_compile_options(beamcontact_flags INTERFACE -fsanitize=${sanitizers}
                          -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(beamcontact_flags INTERFACE -fsanitize=${sanitizers})
+endif()
+# libFuzzer: coverage instrumentation of the project's code; the fuzz target alone
+# links the fuzzer's main (tests/CMakeLists.txt).
+if(BEAMCONTACT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BEAMCONTACT_FUZZ=ON needs clang (-DCMAKE_CXX_COMPILER=clang++), "
+                        "found ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  target_compile_options(beamcontact_flags INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 # Build provenance: version, build type, compiler and plot interpreter at configure

@@ -36,6 +36,14 @@ foreach(test_source IN LISTS TEST_SOURCES)
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 900 LABELS ${label})
 endforeach()
+# The scene reader's fuzz target (BEAMCONTACT_FUZZ=ON, clang): run by
+# scripts/fuzz_scene_reader.sh; its findings are replayed by scene_reader_regression_test.
+if(BEAMCONTACT_FUZZ)
+  add_executable(scene_reader_fuzz ${PROJECT_SOURCE_DIR}/tests/fuzz/scene_reader_fuzz.cpp)
+  target_link_libraries(scene_reader_fuzz PRIVATE harness beamcontact_flags)
+  target_link_options(scene_reader_fuzz PRIVATE -fsanitize=fuzzer)
+endif()
+
 # The command-line tests run the program, so it must be built first.
 foreach(program_test cli_test bench_test)
   if(TARGET ${program_test})
