@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages the project builds with (run as root).
+# Installs the Debian 12 packages the project builds with (run as root); clang and
+# its runtimes (libclang-rt-14-dev) build the sanitizer and fuzzing stages.
 # Only packages that are missing are installed; nothing else is downloaded.
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config
@@ -7,7 +8,8 @@ packages=(build-essential cmake ninja-build pkg-config
   libbenchmark-dev libgtest-dev libgmock-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   python3-matplotlib python3-numpy python3-jsonschema python3-meshio
-  clang-format git)
+  clang-format git
+  clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
