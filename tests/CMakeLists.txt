@@ -60,6 +60,7 @@ add_test(NAME package.installed_tree_consumer
                  -DCONSUMER_SOURCE=${PROJECT_SOURCE_DIR}/tests/package/consumer
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/package_test
                  -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
                  -P ${PROJECT_SOURCE_DIR}/tests/package/check_installed_package.cmake)
 set_tests_properties(package.installed_tree_consumer PROPERTIES LABELS integration TIMEOUT 900)
 # add_subdirectory(): the project configures as a sub-project of another one.

@@ -1,7 +1,10 @@
 # ctest package.installed_tree_consumer: install the build into WORK_DIR/install,
 # build tests/package/consumer against it with find_package(beamcontact), run the
 # consumer, and run the installed program on its installed data (scenes, suites).
-#   cmake -DBUILD_DIR=... -DCONSUMER_SOURCE=... -DWORK_DIR=... -DBUILD_TYPE=... -P this
+#   cmake -DBUILD_DIR=... -DCONSUMER_SOURCE=... -DWORK_DIR=... -DBUILD_TYPE=...
+#         -DCXX_COMPILER=... -P this
+# The consumer is built with the compiler of the build (a sanitizer build's libraries
+# need that compiler's sanitizer runtime).
 function(run_step what)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
   if(NOT result EQUAL 0)
@@ -30,8 +33,12 @@ foreach(installed
   endif()
 endforeach()
 
+set(compiler_option "")
+if(CXX_COMPILER)
+  set(compiler_option "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}")
+endif()
 run_step("configure the consumer" ${CMAKE_COMMAND} -S "${CONSUMER_SOURCE}" -B "${WORK_DIR}/consumer"
-         -G Ninja -DCMAKE_BUILD_TYPE=${BUILD_TYPE} "-DCMAKE_PREFIX_PATH=${prefix}")
+         -G Ninja -DCMAKE_BUILD_TYPE=${BUILD_TYPE} "-DCMAKE_PREFIX_PATH=${prefix}" ${compiler_option})
 run_step("build the consumer" ${CMAKE_COMMAND} --build "${WORK_DIR}/consumer")
 run_step("run the consumer" "${WORK_DIR}/consumer/beamcontact_consumer")
 message(STATUS "${step_output}")
