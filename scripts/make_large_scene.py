@@ -8,8 +8,8 @@ count, the number of beams, supports and motions all grow with ELEMENTS, so the
 time of `check` on 10 000, 30 000 and 100 000 elements shows whether the
 reader and validation are linear in the scene size.
 
-    scripts/make_large_scene.py 100000 > /tmp/large.toml
-    build/bin/beamcontact check /tmp/large.toml
+    scripts/make_large_scene.py 100000 > large.toml
+    build/bin/beamcontact check large.toml
 """
 import sys
 

@@ -89,6 +89,12 @@ struct SceneBuilder {
   void read_output(const TableReader& root);
 
   int resolve_node(const TableReader& table, std::string_view key) const;
+  /// SceneError for a count above its [limits] entry, attributed to the override
+  /// (refine, substeps factor) when one made it so.
+  [[noreturn]] void fail_limit(const TableReader& table, std::string_view key, long long value,
+                               long long total, long long limit, const std::string& what,
+                               const std::string& limit_key,
+                               const SceneOverrides::Factor* factor) const;
   /// value × override.factor, or SceneError attributed to the override above `limit`.
   int multiplied(const TableReader& table, std::string_view key, int value,
                  const SceneOverrides::Factor& factor, long long limit) const;
@@ -269,14 +275,8 @@ void SceneBuilder::read_beams(const TableReader& root) {
     }
     total_elements += elements;
     if (total_elements > scene.limits.max_elements) {
-      reader.fail("elements",
-                  "the beams up to this one have " + std::to_string(total_elements) + " elements" +
-                      (refine != nullptr ? " (refined " + std::to_string(refine->factor) + "×)"
-                                         : std::string()) +
-                      ", above the limit of " + std::to_string(scene.limits.max_elements) +
-                      " elements in a scene; if that is intended, raise it with [limits] "
-                      "max_elements = N (at most " +
-                      std::to_string(SceneLimits::kCeiling) + ")");
+      fail_limit(reader, "elements", elements, total_elements, scene.limits.max_elements,
+                 "elements", "max_elements", refine);
     }
 
     const std::string type_text = reader.string("element_type").value_or("quadratic");
@@ -422,6 +422,26 @@ int SceneBuilder::multiplied(const TableReader& table, std::string_view key, int
                                     : std::string()));
   }
   return static_cast<int>(product);
+}
+
+void SceneBuilder::fail_limit(const TableReader& table, std::string_view key, long long value,
+                              long long total, long long limit, const std::string& what,
+                              const std::string& limit_key,
+                              const SceneOverrides::Factor* factor) const {
+  const std::string raise = ", above the limit of " + std::to_string(limit) + " " + what +
+                            " in a scene; if that is intended, raise it with [limits] " +
+                            limit_key + " = N in the scene (at most " +
+                            std::to_string(SceneLimits::kCeiling) + ")";
+  if (factor != nullptr && factor->factor > 1) {
+    throw SceneError(
+        factor->origin.file, factor->origin.key,
+        "factor " + std::to_string(factor->factor) + " makes " + table.key_path(key) +
+            " of scene " + file + " " + std::to_string(value) + " (" + std::to_string(total) + " " +
+            what + " up to there)" + raise +
+            (factor->origin.line > 0 ? " (line " + std::to_string(factor->origin.line) + ")"
+                                     : std::string()));
+  }
+  table.fail(key, "the scene has " + std::to_string(total) + " " + what + " up to here" + raise);
 }
 
 void SceneBuilder::read_supports(const TableReader& root) {
@@ -603,15 +623,8 @@ void SceneBuilder::read_steps(const TableReader& root) {
     }
     total_substeps += step.substeps;
     if (total_substeps > scene.limits.max_substeps) {
-      reader.fail(
-          "substeps",
-          "the steps up to this one have " + std::to_string(total_substeps) + " sub-steps" +
-              (substeps != nullptr ? " (sub-steps × " + std::to_string(substeps->factor) + ")"
-                                   : std::string()) +
-              ", above the limit of " + std::to_string(scene.limits.max_substeps) +
-              " sub-steps in a scene; if that is intended, raise it with [limits] "
-              "max_substeps = N (at most " +
-              std::to_string(SceneLimits::kCeiling) + ")");
+      fail_limit(reader, "substeps", step.substeps, total_substeps, scene.limits.max_substeps,
+                 "sub-steps", "max_substeps", substeps);
     }
     step.adaptive = reader.boolean("adaptive", true);
     step.max_bisections = reader.bounded_integer("max_bisections", 10, 0, 60);

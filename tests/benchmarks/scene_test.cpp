@@ -924,7 +924,7 @@ TEST(SceneLimits, ElementCountAboveTheLimitNamesTheKeyAndHowToRaiseIt) {
   EXPECT_EQ(parse_scene(at_limit + "\n[output]\nvtk = false\n", "ok.toml").model.elements.size(),
             200000u);
   // One more: reported at the beam that crosses the limit, with the way to raise it.
-  expect_scene_error(two_beams, "beam[1].elements", "200001 elements");
+  expect_scene_error(two_beams, "beam[1].elements", "200001 elements up to here");
   expect_scene_error(two_beams, "beam[1].elements", "above the limit of 200000");
   expect_scene_error(two_beams, "beam[1].elements", "[limits] max_elements = N");
   const Scene raised = parse_scene(
@@ -938,8 +938,11 @@ TEST(SceneLimits, ElementCountAboveTheLimitNamesTheKeyAndHowToRaiseIt) {
     parse_scene(replaced(kBase, "elements = 4", "elements = 100001"), "inline.toml", refine);
     ADD_FAILURE() << "no SceneError for 200002 refined elements";
   } catch (const SceneError& error) {
-    EXPECT_EQ(error.key(), "beam[0].elements");
-    EXPECT_THAT(error.what(), HasSubstr("200002 elements (refined 2×)"));
+    EXPECT_EQ(error.file(), "command line");
+    EXPECT_EQ(error.key(), "--refine");
+    EXPECT_THAT(error.what(), HasSubstr("factor 2 makes beam[0].elements of scene inline.toml "
+                                        "200002 (200002 elements up to there)"));
+    EXPECT_THAT(error.what(), HasSubstr("[limits] max_elements = N"));
   }
   // The per-beam ceiling cannot be raised.
   expect_scene_error(replaced(kBase, "elements = 4", "elements = 1000000001"), "beam[0].elements",
@@ -952,7 +955,7 @@ TEST(SceneLimits, SubstepsAboveTheLimit) {
       kBase + "\n[[step]]\nname = \"s2\"\nend_time = 2.0\nsubsteps = 99999\n";
   EXPECT_NO_THROW(
       parse_scene(replaced(two_steps, "substeps = 99999", "substeps = 99998"), "ok.toml"));
-  expect_scene_error(two_steps, "step[1].substeps", "100001 sub-steps");
+  expect_scene_error(two_steps, "step[1].substeps", "100001 sub-steps up to here");
   expect_scene_error(two_steps, "step[1].substeps", "[limits] max_substeps = N");
   EXPECT_NO_THROW(parse_scene(two_steps + "\n[limits]\nmax_substeps = 100001\n", "ok.toml"));
   SceneOverrides factor;
@@ -961,8 +964,10 @@ TEST(SceneLimits, SubstepsAboveTheLimit) {
     parse_scene(kBase, "inline.toml", factor);
     ADD_FAILURE() << "no SceneError for 100002 sub-steps";
   } catch (const SceneError& error) {
-    EXPECT_EQ(error.key(), "step[0].substeps");
-    EXPECT_THAT(error.what(), HasSubstr("100002 sub-steps (sub-steps × 50001)"));
+    EXPECT_EQ(error.file(), "command line");
+    EXPECT_EQ(error.key(), "--x");
+    EXPECT_THAT(error.what(), HasSubstr("factor 50001 makes step[0].substeps of scene inline.toml "
+                                        "100002 (100002 sub-steps up to there)"));
   }
 }
 
