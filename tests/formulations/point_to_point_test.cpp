@@ -130,8 +130,12 @@ void check_kernel_derivatives(unsigned seed) {
   int checked = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const double angle = 0.5 * kPi + 1.2 * u(rng);
-    auto [a, b] = crossing<NA, NB>(2 * kRadius - 0.01 - 0.005 * (1 + u(rng)), angle, 0.5 * u(rng),
-                                   0.5 * u(rng));
+    // Named references, not a structured binding: the lambda below captures them
+    // (clang 14, the sanitizer build's compiler, cannot capture structured bindings).
+    auto crossed = crossing<NA, NB>(2 * kRadius - 0.01 - 0.005 * (1 + u(rng)), angle, 0.5 * u(rng),
+                                    0.5 * u(rng));
+    Centerline<NA>& a = crossed.first;
+    Centerline<NB>& b = crossed.second;
     for (Vec3& x : a.nodes) x += random_vector(rng, 0.01);
     for (Vec3& x : b.nodes) x += random_vector(rng, 0.01);
     PtpPairResult<NA, NB> base;
@@ -178,7 +182,9 @@ TEST(PtpPairKernelTest, ResidualAndTangentMatchFiniteDifferencesQuadraticQuadrat
 
 TEST(PtpPairKernelTest, DroppingTheSensitivityTermBreaksTheTangent) {
   // A curved crossing: the sensitivity term is what makes the tangent exact.
-  auto [a, b] = crossing<3, 3>(0.08, 0.6 * kPi, 0.2, -0.3);
+  auto crossed = crossing<3, 3>(0.08, 0.6 * kPi, 0.2, -0.3);  // captured below: no binding
+  Centerline<3>& a = crossed.first;
+  Centerline<3>& b = crossed.second;
   a.nodes[2] += Vec3(0.0, 0.02, 0.03);
   PtpPairResult<3, 3> result;
   ptp_pair_kernel(a, b, 0.05, 0.05, 1e5, Eigen::Vector2d::Zero(), PtpLocalOptions{}, true, result);
