@@ -4,8 +4,8 @@
 #      test (unit, integration, benchmark, style);
 #   2. build every target with clang, AddressSanitizer and UndefinedBehaviorSanitizer
 #      (the `sanitize` preset, fuzz target included) into build/sanitize
-#      ($SANITIZE_BUILD_DIR) and run the tests there, except those listed in
-#      SANITIZE_EXCLUDE below; SANITIZE=0 skips the stage;
+#      ($SANITIZE_BUILD_DIR) and run the tests there, except the three slow ones
+#      listed at SANITIZE_EXCLUDE below; SANITIZE=0 skips the stage;
 #   3. fuzz the scene reader with that build for FUZZ_SECONDS seconds (default 60; 0
 #      skips), seeded with the repository's scenes (scripts/fuzz_scene_reader.sh).
 # Each stage prints its wall time; any failure stops the script with its exit code.
@@ -26,9 +26,18 @@ stage "1/3 Release build (-Werror) and every test"
 "$root/scripts/build.sh" -DBEAMCONTACT_WERROR=ON
 (cd "$build" && ctest --output-on-failure -j "$jobs")
 
-# Tests left out of the sanitizer run, with the reason (a regular expression for
-# ctest -E): none today. The Release stage runs them all.
-SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE:-}"
+# Tests left out of the sanitizer run (a regular expression for ctest -E; set
+# SANITIZE_EXCLUDE= to run them all). The Release stage runs them all. Each is slow
+# under the sanitizers because of its size, not because it reaches code that the
+# other tests do not (times on a loaded 2-core machine, ASan + UBSan, -O1):
+#   PaperRegressionTest (4 cases, 143 s): the paper's scenes to convergence with
+#     pinned Newton counts; same solver and MS-MS code as the validation,
+#     characterization and contact tests, which stay;
+#   NtsCrossingCantileversTest.ForceReachesTheRigidLimit (61 s): a convergence
+#     study in the number of slave points; the other node-to-surface tests stay;
+#   PtpLocalProblemTest.CurvedCenterlineMatchesDenseSampling (51 s): the time is
+#     the dense-sampling oracle; the other point-to-point tests stay.
+SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-PaperRegressionTest|NtsCrossingCantileversTest.ForceReachesTheRigidLimit|PtpLocalProblemTest.CurvedCenterlineMatchesDenseSampling}"
 sanitize="${SANITIZE_BUILD_DIR:-$root/build/sanitize}"
 if [ "${SANITIZE:-1}" != 0 ]; then
   stage "2/3 AddressSanitizer + UndefinedBehaviorSanitizer build of every target and the tests"

@@ -818,10 +818,11 @@ std::size_t reused_lines(const std::string& out) {
 
 TEST(BenchCommandTest, ABenchKilledMidwayKeepsEarlierResultsAndARerunResumes) {
   const BenchSandbox sandbox;
-  // Three runs of about a second each, one at a time: 4000 equal sub-steps.
+  // Three runs one at a time, each of 400 equal sub-steps (tens of milliseconds in
+  // Release, about a second under the sanitizers): long against the 2 ms polling below.
   std::string slow = rod_scene();
   slow.replace(slow.find("name = \"rod\"\n\n[[material]]"), 12, "name = \"slow\"");
-  slow.replace(slow.find("substeps = 2"), 12, "substeps = 4000\nadaptive = false");
+  slow.replace(slow.find("substeps = 2"), 12, "substeps = 400\nadaptive = false");
   sandbox.scene("tiny/slow.toml", slow);
   sandbox.suite(
       "killed",
@@ -874,7 +875,7 @@ TEST(BenchCommandTest, ABenchKilledMidwayKeepsEarlierResultsAndARerunResumes) {
     ++finished;
     const nlohmann::json summary = nlohmann::json::parse(read_text(runs / name / "summary.json"));
     EXPECT_TRUE(summary.at("converged").get<bool>()) << name;
-    EXPECT_EQ(summary.at("substeps").get<int>(), 4000) << name;
+    EXPECT_EQ(summary.at("substeps").get<int>(), 400) << name;
     EXPECT_NO_THROW(nlohmann::json::parse(read_text(runs / name / "harness.json"))) << name;
   }
   EXPECT_GE(finished, 1u);

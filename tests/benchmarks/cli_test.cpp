@@ -569,7 +569,11 @@ TEST(CliTest, SummaryRecordsTheProgramAndTheMachine) {
   const std::string commit = summary["program"]["git_commit"];
   EXPECT_TRUE(commit == "unknown" || commit.size() >= 40) << commit;
   EXPECT_FALSE(summary["program"]["build_type"].get<std::string>().empty());
-  EXPECT_NE(summary["program"]["compiler"].get<std::string>().find("GNU"), std::string::npos);
+  // GCC in the Release build, clang in the sanitizer build (scripts/run_tests.sh).
+  const std::string compiler = summary["program"]["compiler"].get<std::string>();
+  EXPECT_TRUE(compiler.find("GNU") != std::string::npos ||
+              compiler.find("Clang") != std::string::npos)
+      << compiler;
   EXPECT_GE(summary["machine"]["cores"].get<int>(), 1);
   EXPECT_FALSE(summary["machine"]["cpu_model"].get<std::string>().empty());
 }
