@@ -190,6 +190,7 @@ double model_size(const Model& model) {
 
 struct AttemptOutcome {
   bool converged = false;
+  bool nonfinite = false;      ///< failed on a NaN/Inf residual, tangent or state
   int iterations = 0;          ///< linear solves
   double first_l_error = 0.0;  ///< L-error at iteration 0 (prescribed increment imposed)
   std::string failure;
@@ -237,6 +238,7 @@ class Solver {
       if (observer_.on_attempt) observer_.on_attempt(result_.substeps, new_time, step.name);
       const AttemptOutcome outcome = attempt(step, constraints, dt_try / span, new_time);
       result_.newton_iterations += outcome.iterations;
+      if (outcome.nonfinite) ++result_.nonfinite_attempts;
       if (outcome.converged) {
         paper_first_l_sum_ += outcome.first_l_error;
         ++paper_first_l_count_;
@@ -314,6 +316,7 @@ class Solver {
       }
       const Eigen::VectorXd& residual = assembly_.residual();
       if (!residual.allFinite()) {
+        outcome.nonfinite = true;
         outcome.failure = "non-finite residual";
         return outcome;
       }
@@ -339,9 +342,19 @@ class Solver {
         outcome.failure = message.str();
         return outcome;
       }
+      if (!tangent_finite()) {
+        outcome.nonfinite = true;
+        outcome.failure = "non-finite tangent";
+        return outcome;
+      }
       Eigen::VectorXd delta;
       if (!solve_increment(constraints, delta)) {
         outcome.failure = "singular tangent";
+        return outcome;
+      }
+      if (!delta.allFinite()) {
+        outcome.nonfinite = true;
+        outcome.failure = "non-finite state (Newton increment)";
         return outcome;
       }
       outcome.iterations = iteration + 1;
@@ -399,6 +412,12 @@ class Solver {
     const double noise = 64.0 * std::numeric_limits<double>::epsilon();
     return step_u <= std::max(kappa * displacement, noise * size_) &&
            step_alpha <= std::max(kappa * rotation, noise);
+  }
+
+  bool tangent_finite() const {
+    const auto& triplets = assembly_.triplets();
+    return std::all_of(triplets.begin(), triplets.end(),
+                       [](const auto& t) { return std::isfinite(t.value()); });
   }
 
   bool rotations_within_step_limit() const {

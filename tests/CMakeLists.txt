@@ -38,6 +38,14 @@ foreach(test_source IN LISTS TEST_SOURCES)
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 900 LABELS ${label})
 endforeach()
+# The scene reader's fuzz target (BEAMCONTACT_FUZZ=ON, clang): run by
+# scripts/fuzz_scene_reader.sh; its findings are replayed by scene_reader_regression_test.
+if(BEAMCONTACT_FUZZ)
+  add_executable(scene_reader_fuzz ${PROJECT_SOURCE_DIR}/tests/fuzz/scene_reader_fuzz.cpp)
+  target_link_libraries(scene_reader_fuzz PRIVATE harness beamcontact_flags)
+  target_link_options(scene_reader_fuzz PRIVATE -fsanitize=fuzzer)
+endif()
+
 # The command-line tests run the program, so it must be built first.
 foreach(program_test cli_test bench_test)
   if(TARGET ${program_test})
@@ -54,6 +62,7 @@ add_test(NAME package.installed_tree_consumer
                  -DCONSUMER_SOURCE=${PROJECT_SOURCE_DIR}/tests/package/consumer
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/package_test
                  -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
                  -P ${PROJECT_SOURCE_DIR}/tests/package/check_installed_package.cmake)
 set_tests_properties(package.installed_tree_consumer PROPERTIES LABELS integration TIMEOUT 900)
 # add_subdirectory(): the project configures as a sub-project of another one.

@@ -3,7 +3,7 @@
 // The format is documented in benchmarks/scenes/README.md. Reading goes in
 // this order, so that names are known before they are referenced:
 //   1. syntax (toml++), unknown top-level tables
-//   2. [scene], [solver], [[material]], [[section]]
+//   2. [scene], [limits], [solver], [[material]], [[section]]
 //   3. [[beam]] (meshed with add_straight_beam / add_arc_beam)
 //   4. [[support]], [[monitor]] (node references "BEAM.start|end|<index>")
 //   5. [[step]] with its motions, waves and loads (DOF conflict checks)
@@ -76,6 +76,7 @@ struct SceneBuilder {
 
  private:
   void read_scene_table(const TableReader& root);
+  void read_limits(const TableReader& root);
   void read_solver(const TableReader& root);
   void read_materials(const TableReader& root);
   void read_sections(const TableReader& root);
@@ -88,6 +89,12 @@ struct SceneBuilder {
   void read_output(const TableReader& root);
 
   int resolve_node(const TableReader& table, std::string_view key) const;
+  /// SceneError for a count above its [limits] entry, attributed to the override
+  /// (refine, substeps factor) when one made it so.
+  [[noreturn]] void fail_limit(const TableReader& table, std::string_view key, long long value,
+                               long long total, long long limit, const std::string& what,
+                               const std::string& limit_key,
+                               const SceneOverrides::Factor* factor) const;
   /// value × override.factor, or SceneError attributed to the override above `limit`.
   int multiplied(const TableReader& table, std::string_view key, int value,
                  const SceneOverrides::Factor& factor, long long limit) const;
@@ -98,8 +105,9 @@ struct SceneBuilder {
 void SceneBuilder::read(const toml::table& root_table) {
   const TableReader root(file, root_table, "",
                          {"scene", "solver", "material", "section", "beam", "support", "monitor",
-                          "step", "contact", "output", "reference"});
+                          "step", "contact", "output", "reference", "limits"});
   read_scene_table(root);
+  read_limits(root);
   read_solver(root);
   read_materials(root);
   read_sections(root);
@@ -140,6 +148,26 @@ void SceneBuilder::read_scene_table(const TableReader& root) {
     reader.fail_missing("name", "a string; no file name to default to");
   }
   scene.description = reader.string("description").value_or("");
+}
+
+void SceneBuilder::read_limits(const TableReader& root) {
+  const toml::table* table = root.table("limits");
+  if (table == nullptr) return;
+  const TableReader reader(file, *table, "limits",
+                           {"max_elements", "max_substeps", "max_output_mb"});
+  SceneLimits& limits = scene.limits;
+  const auto read = [&](std::string_view key, long long& value) {
+    if (const std::optional<long long> given = reader.integer(key)) {
+      if (*given < 1 || *given > SceneLimits::kCeiling) {
+        reader.fail(key, "expected an integer in [1, " + std::to_string(SceneLimits::kCeiling) +
+                             "], found " + std::to_string(*given));
+      }
+      value = *given;
+    }
+  };
+  read("max_elements", limits.max_elements);
+  read("max_substeps", limits.max_substeps);
+  read("max_output_mb", limits.max_output_mb);
 }
 
 void SceneBuilder::read_solver(const TableReader& root) {
@@ -244,6 +272,7 @@ void SceneBuilder::read_beams(const TableReader& root) {
   const std::vector<const toml::table*> tables = root.tables("beam");
   if (tables.empty()) root.fail("beam", "the scene needs at least one [[beam]]");
   Model& model = scene.model;
+  long long total_elements = 0;
   for (std::size_t i = 0; i < tables.size(); ++i) {
     const TableReader reader(file, *tables[i], indexed("beam", i),
                              {"name", "start", "end", "arc_center", "arc_axis", "arc_angle_deg",
@@ -253,8 +282,15 @@ void SceneBuilder::read_beams(const TableReader& root) {
       reader.fail("name", "beam name " + in_quotes(name) +
                               " must not contain '.' (node references are 'BEAM.start')");
     }
-    int elements = reader.bounded_integer("elements", std::nullopt, 1, 1000000);
-    if (refine != nullptr) elements = multiplied(reader, "elements", elements, *refine, 1000000);
+    int elements = reader.bounded_integer("elements", std::nullopt, 1, SceneLimits::kCeiling);
+    if (refine != nullptr) {
+      elements = multiplied(reader, "elements", elements, *refine, SceneLimits::kCeiling);
+    }
+    total_elements += elements;
+    if (total_elements > scene.limits.max_elements) {
+      fail_limit(reader, "elements", elements, total_elements, scene.limits.max_elements,
+                 "elements", "max_elements", refine);
+    }
 
     const std::string type_text = reader.string("element_type").value_or("quadratic");
     if (type_text != "linear" && type_text != "quadratic") {
@@ -399,6 +435,26 @@ int SceneBuilder::multiplied(const TableReader& table, std::string_view key, int
                                     : std::string()));
   }
   return static_cast<int>(product);
+}
+
+void SceneBuilder::fail_limit(const TableReader& table, std::string_view key, long long value,
+                              long long total, long long limit, const std::string& what,
+                              const std::string& limit_key,
+                              const SceneOverrides::Factor* factor) const {
+  const std::string raise = ", above the limit of " + std::to_string(limit) + " " + what +
+                            " in a scene; if that is intended, raise it with [limits] " +
+                            limit_key + " = N in the scene (at most " +
+                            std::to_string(SceneLimits::kCeiling) + ")";
+  if (factor != nullptr && factor->factor > 1) {
+    throw SceneError(
+        factor->origin.file, factor->origin.key,
+        "factor " + std::to_string(factor->factor) + " makes " + table.key_path(key) +
+            " of scene " + file + " " + std::to_string(value) + " (" + std::to_string(total) + " " +
+            what + " up to there)" + raise +
+            (factor->origin.line > 0 ? " (line " + std::to_string(factor->origin.line) + ")"
+                                     : std::string()));
+  }
+  table.fail(key, "the scene has " + std::to_string(total) + " " + what + " up to here" + raise);
 }
 
 void SceneBuilder::read_supports(const TableReader& root) {
@@ -549,6 +605,7 @@ void SceneBuilder::read_steps(const TableReader& root) {
   if (tables.empty()) root.fail("step", "the scene needs at least one [[step]]");
   Model& model = scene.model;
   double previous_end_time = 0.0;
+  long long total_substeps = 0;
   for (std::size_t i = 0; i < tables.size(); ++i) {
     const TableReader reader(
         file, *tables[i], indexed("step", i),
@@ -572,9 +629,15 @@ void SceneBuilder::read_steps(const TableReader& root) {
                                " (strictly increasing), found " + format_number(step.end_time));
     }
     previous_end_time = step.end_time;
-    step.substeps = reader.bounded_integer("substeps", std::nullopt, 1, 10000000);
+    step.substeps = reader.bounded_integer("substeps", std::nullopt, 1, SceneLimits::kCeiling);
     if (substeps != nullptr) {
-      step.substeps = multiplied(reader, "substeps", step.substeps, *substeps, 10000000);
+      step.substeps =
+          multiplied(reader, "substeps", step.substeps, *substeps, SceneLimits::kCeiling);
+    }
+    total_substeps += step.substeps;
+    if (total_substeps > scene.limits.max_substeps) {
+      fail_limit(reader, "substeps", step.substeps, total_substeps, scene.limits.max_substeps,
+                 "sub-steps", "max_substeps", substeps);
     }
     step.adaptive = reader.boolean("adaptive", true);
     step.max_bisections = reader.bounded_integer("max_bisections", 10, 0, 60);
@@ -728,7 +791,15 @@ void SceneBuilder::read_contact(const TableReader& root) {
       } else if (node.is_integer()) {
         value.value = static_cast<long long>(node.as_integer()->get());
       } else if (node.is_floating_point()) {
-        value.value = node.as_floating_point()->get();
+        const double number = node.as_floating_point()->get();
+        if (!std::isfinite(number) || std::abs(number) > kMaxMagnitude) {
+          throw SceneError(
+              file, "contact." + entry.name + "." + std::string(key.str()),
+              (std::isfinite(number) ? magnitude_message(number)
+                                     : "expected a finite number, found " + format_number(number)) +
+                  line_suffix(node.source()));
+        }
+        value.value = number;
       } else if (node.is_string()) {
         value.value = node.as_string()->get();
       } else {
@@ -948,6 +1019,34 @@ Scene parse_scene(const std::string& toml_text, const std::string& file,
                          " set in scene " + file + "]" + with_origin_line(*cause->origin));
   }
   return std::move(builder.scene);
+}
+
+double estimated_vtk_output_mb(const Model& model, const OutputSettings& output) {
+  if (!output.vtk) return 0.0;
+  double substeps = 0.0;
+  for (const LoadStep& step : model.steps) substeps += step.substeps;
+  const double files = std::floor(substeps / std::max(1, output.vtk_every)) + 1.0;
+  const double elements = static_cast<double>(model.elements.size());
+  const double points = elements * (output.surface_points_zeta + 1.0) * output.surface_points_theta;
+  const double cells = elements * output.surface_points_zeta * output.surface_points_theta;
+  return files * (120.0 * points + 40.0 * cells) / 1e6;
+}
+
+void check_output_limit(const Scene& scene) {
+  const double estimate = estimated_vtk_output_mb(scene.model, scene.output);
+  if (estimate <= static_cast<double>(scene.limits.max_output_mb)) return;
+  throw SceneError(
+      scene.source.string(), "limits.max_output_mb",
+      "the VTK output is estimated at " + format_number(std::ceil(estimate)) + " MB (" +
+          std::to_string(scene.model.elements.size()) + " elements × " +
+          std::to_string(scene.output.surface_points_zeta) + " × " +
+          std::to_string(scene.output.surface_points_theta) +
+          " surface points per element, one file every " + std::to_string(scene.output.vtk_every) +
+          " sub-steps), above the limit of " + std::to_string(scene.limits.max_output_mb) +
+          " MB; set [output] vtk = false (or run with --no-vtk), raise vtk_every, lower "
+          "surface_points_theta or surface_points_zeta, or if that is intended raise the "
+          "limit with [limits] max_output_mb = N (at most " +
+          std::to_string(SceneLimits::kCeiling) + ")");
 }
 
 Scene read_scene(const std::filesystem::path& file, const SceneOverrides& overrides) {
