@@ -63,6 +63,10 @@ struct ContactPointHistory {
 
 /// One acting contact point of an evaluated pair.
 struct ContactPointContribution {
+  /// Leaves the residual and tangent storage (up to kMaxPairDofs², 10 KB) unset:
+  /// add_contribution() zeroes only the pair's own block, which a value-initialised
+  /// aggregate would clear entirely at every contact point.
+  ContactPointContribution() {}
   int point = 0;  ///< index within the pair (its history slot)
   /// Points of neighbouring pairs with the same identity whose positions coincide are
   /// one physical contact (MS-MS: 0 for its single point).
