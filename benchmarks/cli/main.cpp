@@ -2,7 +2,7 @@
 //   beamcontact run SCENE [--out DIR] [--formulation F] [--penalty EPS] [--refine N]
 //                         [--convergence strict|paper]
 //                   [--substeps-factor N] [--set FORMULATION.KEY=VALUE]... [--no-vtk]
-//                   [--snapshot-times T,...] [--quiet]
+//                   [--snapshot-times T,...] [--verify] [--quiet]
 //   beamcontact check SCENE...
 //   beamcontact bench SUITE [--out DIR] [--runs DIR] [--jobs N] [--shard i/N]
 //                     [--filter REGEX] [--dry-run] [--force]      (alias: suite)
@@ -63,6 +63,7 @@ struct RunArguments {
   std::vector<std::string> settings;
   std::vector<double> snapshot_times;
   bool no_vtk = false;
+  bool verify = false;
   bool quiet = false;
 };
 
@@ -143,6 +144,7 @@ int run_command(const RunArguments& arguments) {
                                              : std::filesystem::path(arguments.out);
   if (arguments.no_vtk) options.vtk = false;
   options.progress = !arguments.quiet;
+  options.verify = arguments.verify;
   options.snapshot_times = arguments.snapshot_times;
   const bc::RunOutcome outcome = bc::run_scene(std::move(scene), options);
   const bc::SolveResult& solve = outcome.solve;
@@ -241,6 +243,11 @@ int main(int argc, char** argv) {
                   "write surface snapshots (snapshots/) at these times, e.g. 0,1,2")
       ->delimiter(',');
   run->add_flag("--no-vtk", run_arguments.no_vtk, "do not write ParaView files");
+  run->add_flag("--verify", run_arguments.verify,
+                "certify the gap of every active MS-MS contact at every converged sub-step by "
+                "an independent distance (GJK/EPA on exact prisms, FCL on tessellations); "
+                "summary.json 'verification', contacts.csv verified_gap, verify_disagreement, "
+                "verify_method");
   run->add_flag("--quiet", run_arguments.quiet, "no progress line");
 
   std::vector<std::string> check_files;

@@ -32,7 +32,8 @@ namespace fs = std::filesystem;
 constexpr int kCsvDigits = 15;
 constexpr const char* kContactsHeader =
     "substep,time,beam_a,element_a,beam_b,element_b,point,zeta_a,theta_a,zeta_b,theta_b,gap,fx,"
-    "fy,fz,x,y,z,status,local_iterations";
+    "fy,fz,x,y,z,status,local_iterations,verified_gap,verify_disagreement,verify_tolerance,verify_"
+    "method";
 constexpr int kVtuDigits = 10;
 
 constexpr int kVtkVertex = 1;
@@ -249,8 +250,15 @@ void RunRecorder::record_iteration(const NewtonRecord& record) {
 
 void RunRecorder::record_substep(const SubstepRecord& record, const ModelState& committed_state,
                                  const std::vector<NodeReaction>& reactions,
-                                 const std::vector<ContactReport>& contacts) {
+                                 const std::vector<ContactReport>& contacts,
+                                 const std::vector<ContactCertificate>* certificates) {
   if (finished_) throw std::logic_error("RunRecorder::record_substep after finish");
+  if ((certificates != nullptr) != verification_.has_value() ||
+      (certificates != nullptr && certificates->size() != contacts.size())) {
+    throw std::invalid_argument(
+        "RunRecorder::record_substep: certificates must be given, one per contact, exactly when "
+        "verification is enabled");
+  }
   const auto output_start = std::chrono::steady_clock::now();
   const OutputTimer timer{output_time_s_, output_start};
   const Model& model = scene_.model;
@@ -305,7 +313,8 @@ void RunRecorder::record_substep(const SubstepRecord& record, const ModelState& 
 
   std::vector<ContactReport> finite_contacts;
   finite_contacts.reserve(contacts.size());
-  for (const ContactReport& contact : contacts) {
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const ContactReport& contact = contacts[c];
     CsvRow row;
     row.integer(record.substep)
         .number(record.time)
@@ -323,6 +332,19 @@ void RunRecorder::record_substep(const SubstepRecord& record, const ModelState& 
         .vector(contact.point_a)
         .text(std::string(to_string(contact.status)))
         .integer(contact.local_iterations);
+    if (certificates != nullptr) {
+      const ContactCertificate& certificate = (*certificates)[c];
+      record_certificate(certificate);
+      row.optional_number(certificate.checked() ? std::optional(certificate.independent_gap)
+                                                : std::nullopt)
+          .optional_number(certificate.checked() ? std::optional(certificate.disagreement)
+                                                 : std::nullopt)
+          .optional_number(certificate.checked() ? std::optional(certificate.tolerance)
+                                                 : std::nullopt)
+          .text(std::string(to_string(certificate.method)));
+    } else {
+      row.text("").text("").text("").text("");
+    }
     const long nonfinite_points = count_nonfinite(contact.point_b);
     if (row.nonfinite() + nonfinite_points > 0) {
       nonfinite_dropped_ += row.nonfinite() + nonfinite_points;
@@ -346,6 +368,25 @@ void RunRecorder::record_substep(const SubstepRecord& record, const ModelState& 
     pending_last_.reset();
   } else {
     pending_last_ = std::move(snapshot);
+  }
+}
+
+void RunRecorder::record_certificate(const ContactCertificate& certificate) {
+  Verification& v = *verification_;
+  ++v.method_counts[static_cast<int>(certificate.method)];
+  if (!certificate.checked()) {
+    ++v.skipped;
+    ++v.skipped_reasons[certificate.skipped_reason];
+    return;
+  }
+  ++v.checked;
+  if (certificate.above_tolerance()) ++v.above_tolerance;
+  if (std::isfinite(certificate.disagreement)) {
+    v.largest_disagreement = std::max(v.largest_disagreement, certificate.disagreement);
+    if (certificate.tolerance > 0.0) {
+      v.largest_relative =
+          std::max(v.largest_relative, certificate.disagreement / certificate.tolerance);
+    }
   }
 }
 
@@ -464,6 +505,25 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   timings["output"] = finite_or_null(output_time_s_);
   summary["timings"] = std::move(timings);
   summary["nonfinite_values_dropped"] = nonfinite_dropped_;
+  if (verification_) {
+    const Verification& v = *verification_;
+    nlohmann::ordered_json verification;
+    verification["checked"] = v.checked;
+    verification["skipped"] = v.skipped;
+    verification["above_tolerance"] = v.above_tolerance;
+    verification["largest_disagreement"] = finite_or_null(v.largest_disagreement);
+    verification["largest_disagreement_over_tolerance"] = finite_or_null(v.largest_relative);
+    nlohmann::ordered_json methods = nlohmann::ordered_json::object();
+    for (int m = 0; m < kCertificateMethodCount; ++m) {
+      methods[std::string(to_string(static_cast<CertificateMethod>(m)))] = v.method_counts[m];
+    }
+    verification["methods"] = std::move(methods);
+    nlohmann::ordered_json reasons = nlohmann::ordered_json::object();
+    for (const auto& [reason, count] : v.skipped_reasons) reasons[reason] = count;
+    verification["skipped_reasons"] = std::move(reasons);
+    verification["time_s"] = finite_or_null(v.time_s);
+    summary["verification"] = std::move(verification);
+  }
   write_file_atomically(output_dir_ / "summary.json", summary.dump(2) + "\n");
 }
 

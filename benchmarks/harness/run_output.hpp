@@ -56,10 +56,12 @@
 // results.pvd are written as the sub-steps come.
 #pragma once
 
+#include <array>
 #include <condition_variable>
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -71,6 +73,7 @@
 #include "beams/static_solver.hpp"
 #include "benchmarks/harness/scene.hpp"
 #include "formulations/contact_formulation.hpp"
+#include "formulations/search/contact_certificate.hpp"
 
 namespace bc {
 
@@ -104,9 +107,21 @@ class RunRecorder {
 
   /// One converged sub-step with its committed state (increment zero), the reaction
   /// per node (size = node count) and the active contacts.
+  /// With verification enabled, `certificates` holds one certificate per contact
+  /// (same order); otherwise it must be null.
   void record_substep(const SubstepRecord& record, const ModelState& committed_state,
                       const std::vector<NodeReaction>& reactions,
-                      const std::vector<ContactReport>& contacts);
+                      const std::vector<ContactReport>& contacts,
+                      const std::vector<ContactCertificate>* certificates = nullptr);
+
+  /// Record certificates of the contacts (`beamcontact run --verify`): contacts.csv's
+  /// verified_gap, verify_disagreement, verify_method and summary.json's
+  /// "verification". Call before the first sub-step.
+  void enable_verification() { verification_ = Verification{}; }
+  /// Time spent certifying, for summary.json's verification.time_s [s].
+  void add_verification_time(double seconds) {
+    if (verification_) verification_->time_s += seconds;
+  }
 
   /// Write the last sub-step's VTU if it was skipped by vtk_every, the CSV files and
   /// summary.json. `contact_statistics` is null without contact. Call once.
@@ -156,9 +171,23 @@ class RunRecorder {
   void background_loop();
   void stop_background(bool rethrow);
   void write_pvd() const;
+  void record_certificate(const ContactCertificate& certificate);
   /// snapshots/snapshot_<k>.csv for the k-th requested time; false if non-finite.
   bool write_snapshot(const Snapshot& snapshot, std::size_t index);
   void write_due_snapshots(const Snapshot& snapshot);
+
+  /// Totals of the certificates (docs/harness.md "Verification").
+  struct Verification {
+    long checked = 0;
+    long skipped = 0;
+    long above_tolerance = 0;
+    double largest_disagreement = 0.0;
+    double largest_relative = 0.0;  ///< largest disagreement / tolerance
+    std::array<long, kCertificateMethodCount> method_counts{};
+    std::map<std::string, long> skipped_reasons;
+    double time_s = 0.0;
+  };
+  std::optional<Verification> verification_;
 
   Scene scene_;
   std::filesystem::path output_dir_;

@@ -11,6 +11,7 @@
 #include "benchmarks/harness/run_output.hpp"
 #include "formulations/contact_factory.hpp"
 #include "formulations/registry.hpp"
+#include "formulations/search/contact_certificate.hpp"
 
 namespace bc {
 namespace {
@@ -86,6 +87,9 @@ RunOutcome run_scene(Scene scene, const RunOptions& options) {
   RunRecorder recorder(scene, options.output_dir, scene.contact.formulation);
   recorder.write_vtu_in_background();
   if (contact) recorder.set_contact_settings(contact->settings_used());
+  const bool verify = options.verify && contact != nullptr;
+  const bool msms = scene.contact.formulation == "msms";
+  if (verify) recorder.enable_verification();
   if (!options.snapshot_times.empty()) recorder.set_snapshot_times(options.snapshot_times);
   ProgressLine progress(scene.name, options.progress);
   int total_iterations = 0;
@@ -99,8 +103,27 @@ RunOutcome run_scene(Scene scene, const RunOptions& options) {
   };
   observer.on_substep = [&](const SubstepRecord& record, const ModelState& state,
                             const std::vector<NodeReaction>& reactions) {
-    recorder.record_substep(record, state, reactions,
-                            contact ? contact->reports() : std::vector<ContactReport>{});
+    const std::vector<ContactReport> reports =
+        contact ? contact->reports() : std::vector<ContactReport>{};
+    if (!verify) {
+      recorder.record_substep(record, state, reactions, reports);
+      return;
+    }
+    const auto verify_start = std::chrono::steady_clock::now();
+    std::vector<ContactCertificate> certificates;
+    certificates.reserve(reports.size());
+    for (const ContactReport& report : reports) {
+      if (msms) {
+        certificates.push_back(certify_msms_contact(scene.model, state, report));
+      } else {
+        ContactCertificate skipped;
+        skipped.skipped_reason = "not MS-MS";
+        certificates.push_back(std::move(skipped));
+      }
+    }
+    recorder.add_verification_time(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - verify_start).count());
+    recorder.record_substep(record, state, reactions, reports, &certificates);
   };
 
   ModelState state = initial_state(scene.model);

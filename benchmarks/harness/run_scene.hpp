@@ -20,6 +20,9 @@ struct RunOptions {
   bool progress = true;                    ///< progress line on stderr (only if a terminal)
   std::optional<bool> vtk;                 ///< overrides [output] vtk
   std::vector<double> snapshot_times;      ///< surface snapshots for pictures (ascending)
+  /// Certify every active MS-MS contact of every converged sub-step
+  /// (formulations/search/contact_certificate.hpp); off: nothing is computed.
+  bool verify = false;
 };
 
 /// A reference value of the scene against the computed end state.

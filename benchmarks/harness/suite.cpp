@@ -370,14 +370,15 @@ class SuiteReader {
     fs::path scene_folder = default_scene_folder_;
     std::vector<std::pair<std::string, int>> includes;
     if (const toml::table* table = reader.table("suite")) {
-      const TableReader header(
-          name, *table, "suite",
-          {"name", "description", "include", "scene_folder", "vtk", "newton_log_substeps"});
+      const TableReader header(name, *table, "suite",
+                               {"name", "description", "include", "scene_folder", "vtk", "verify",
+                                "newton_log_substeps"});
       if (top) {
         suite.name = header.string("name").value_or(file.stem().string());
         if (suite.name.empty()) header.fail("name", "expected a non-empty suite name");
         suite.description = header.string("description").value_or("");
         suite.vtk = header.boolean("vtk", false);
+        suite.verify = header.boolean("verify", false);
         suite.newton_log_substeps = header.bounded_integer("newton_log_substeps", 0, 0, 10);
       }
       if (const std::optional<std::string> folder = header.string("scene_folder")) {
@@ -896,6 +897,7 @@ class Expander {
 
   void finish_arguments(SuiteRun& run) const {
     if (!suite_.vtk) run.arguments.push_back("--no-vtk");
+    if (suite_.verify) run.arguments.push_back("--verify");
     if (!run.snapshot_times.empty()) {
       std::string times;
       for (const double time : run.snapshot_times) {

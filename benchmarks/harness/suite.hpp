@@ -64,6 +64,7 @@ struct Suite {
   std::string description;
   std::filesystem::path file;
   bool vtk = false;                   ///< let the runs write their ParaView files
+  bool verify = false;                ///< pass --verify to every run (certified gaps)
   int newton_log_substeps = 0;        ///< README: Newton log of this many first sub-steps
   std::vector<std::string> includes;  ///< suites whose entries were added
   std::vector<RunBlock> blocks;       ///< own blocks, then those of the includes
