@@ -11,7 +11,7 @@ include(GoogleTest)
 
 # Test files that run the built programs or whole scenes.
 set(BEAMCONTACT_INTEGRATION_TESTS cli_test bench_test validation_test schema_test paraview_output_test
-    paper_regression_test characterization_test)
+    paper_regression_test characterization_test verify_test)
 
 # Oracles and helpers shared by the tests (tests/support/): not part of the program.
 file(GLOB TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/support/*.cpp)

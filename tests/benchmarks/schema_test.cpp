@@ -96,14 +96,23 @@ TEST(SchemaTest, SummariesOfRealRunsSatisfyTheSummarySchema) {
   std::vector<fs::path> summaries;
   for (const char* scene_file :
        {"validation/cantilever_tip_load.toml", "validation/crossing_cantilevers_circular.toml"}) {
-    RunOptions options;
-    options.output_dir = folder / fs::path(scene_file).stem();
-    options.progress = false;
-    options.vtk = false;
-    const RunOutcome outcome = run_scene(read_scene(scene_path(scene_file)), options);
-    ASSERT_TRUE(outcome.solve.converged) << scene_file;
-    summaries.push_back(options.output_dir / "summary.json");
+    for (const bool verify : {false, true}) {
+      RunOptions options;
+      options.output_dir =
+          folder / (fs::path(scene_file).stem().string() + (verify ? "_verify" : ""));
+      options.progress = false;
+      options.vtk = false;
+      options.verify = verify;
+      const RunOutcome outcome = run_scene(read_scene(scene_path(scene_file)), options);
+      ASSERT_TRUE(outcome.solve.converged) << scene_file;
+      summaries.push_back(options.output_dir / "summary.json");
+    }
   }
+  // The verified run of the contact scene carries "verification".
+  std::ifstream verified(folder / "crossing_cantilevers_circular_verify" / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(verified);
+  ASSERT_TRUE(summary.contains("verification"));
+  EXPECT_GT(summary.at("verification").at("checked").get<long>(), 0);
   EXPECT_EQ(validate(kSchemas / "summary.schema.json", summaries), 0);
 }
 
