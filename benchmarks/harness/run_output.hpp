@@ -14,19 +14,24 @@
 //                  iterations_per_substep_mean (0 without sub-steps), nonfinite_values_dropped;
 //                  with contact statistics also max_penetration, active_contacts_max,
 //                  local_iterations_max, contact_time_s, broad_phase_time_s, local_status_counts
-//                  {status: count}.
+//                  {status: count}; with enable_verification also verification {checked,
+//                  skipped, above_tolerance, largest_disagreement,
+//                  largest_disagreement_over_tolerance, methods, skipped_reasons, time_s}.
 //   newton.csv     substep,time,iteration,l_error,d_error             (one row per iteration)
 //   steps.csv      substep,time,iterations,converged,bisections        (converged: 1 or 0)
 //   monitors.csv   time, then per monitor M: M.ux..M.uz (x⁰ − X [m]), M.rx..M.rz (total
 //                  rotation vector [rad]), M.fx..M.fz (reaction force [N]), M.mx..M.mz
 //                  (reaction moment [N m]); a row of zeros at time 0, then one per sub-step.
 //   contacts.csv   substep,time,beam_a,element_a,beam_b,element_b,point,zeta_a,theta_a,zeta_b,
-//                  theta_b,gap,fx,fy,fz,x,y,z,status,local_iterations   (only with a
+//                  theta_b,gap,fx,fy,fz,x,y,z,status,local_iterations,verified_gap,
+//                  verify_disagreement,verify_tolerance,verify_method   (only with a
 //                  formulation; one row per active contact point: beams by name, elements by
 //                  index within the beam, `point` its index within the element pair, ζ the
 //                  convective (centerline) coordinate on each element, θ around the section
 //                  (empty for centerline formulations), force on beam A, x,y,z the contact
-//                  point on A)
+//                  point on A; the four verify columns only with enable_verification,
+//                  blank otherwise and for a skipped certificate except verify_method
+//                  "skipped")
 //   vtk/step_<k:05>.vtu and results.pvd (only when scene.output.vtk): see write_vtu below.
 //   snapshots/snapshot_<k>.csv, snapshots/index.csv (only with set_snapshot_times): the
 //                  beam surfaces at requested times for pictures, the points of the VTU

@@ -115,6 +115,7 @@ std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> fields;
   std::stringstream stream(line);
   for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();  // a trailing empty field
   return fields;
 }
 
@@ -259,8 +260,14 @@ TEST(RunRecorder, CsvHeadersAreExactAndRowsAreCounted) {
   ASSERT_EQ(contacts.size(), 1u + 0u + 1u + 2u);
   EXPECT_EQ(contacts[0],
             "substep,time,beam_a,element_a,beam_b,element_b,point,zeta_a,theta_a,zeta_b,theta_b,"
-            "gap,fx,fy,fz,x,y,z,status,local_iterations");
-  for (std::size_t r = 1; r < contacts.size(); ++r) EXPECT_EQ(split_csv(contacts[r]).size(), 20u);
+            "gap,fx,fy,fz,x,y,z,status,local_iterations,verified_gap,verify_disagreement,"
+            "verify_tolerance,verify_method");
+  for (std::size_t r = 1; r < contacts.size(); ++r) {
+    const std::vector<std::string> fields = split_csv(contacts[r]);
+    ASSERT_EQ(fields.size(), 24u);
+    // Not verifying: the verify columns are blank.
+    for (std::size_t f = 20; f < 24; ++f) EXPECT_EQ(fields[f], "") << r;
+  }
 }
 
 TEST(RunRecorder, MonitorRowsHoldDisplacementRotationAndReactions) {
@@ -315,7 +322,7 @@ TEST(RunRecorder, ContactRowsNameBeamsAndStatus) {
   const std::vector<std::string> rows = read_lines(dir / "contacts.csv");
   ASSERT_EQ(rows.size(), 2u);
   const std::vector<std::string> f = split_csv(rows[1]);
-  ASSERT_EQ(f.size(), 20u);
+  ASSERT_EQ(f.size(), 24u);
   EXPECT_EQ(f[0], "1");
   EXPECT_DOUBLE_EQ(field_value(f[1]), 0.125);
   EXPECT_EQ(f[2], "lower");
@@ -336,6 +343,63 @@ TEST(RunRecorder, ContactRowsNameBeamsAndStatus) {
   EXPECT_DOUBLE_EQ(field_value(f[17]), contact.point_a.z());
   EXPECT_EQ(f[18], std::string(to_string(LocalStatus::near_parallel)));
   EXPECT_EQ(f[19], "7");
+}
+
+TEST(RunRecorder, VerificationCountsCertificatesAndFillsTheVerifyColumns) {
+  const Scene scene = make_scene();
+  const Model& model = scene.model;
+  const fs::path dir = fresh_directory("verification");
+  RunRecorder recorder(scene, dir, "msms");
+  recorder.enable_verification();
+  const std::vector<ContactReport> contacts{make_contact(1, -2.5e-5, LocalStatus::converged),
+                                            make_contact(1, -1e-5, LocalStatus::converged),
+                                            make_contact(1, 3e-5, LocalStatus::converged)};
+  ContactCertificate within;
+  within.method = CertificateMethod::prism_gjk;
+  within.independent_gap = -2.4e-5;
+  within.disagreement = 1e-6;
+  within.tolerance = 2e-6;
+  ContactCertificate above = within;
+  above.method = CertificateMethod::tessellation_hull;
+  above.independent_gap = -1.3e-5;
+  above.disagreement = 3e-6;
+  ContactCertificate skipped;
+  skipped.skipped_reason = "a reason";
+  const std::vector<ContactCertificate> certificates{within, above, skipped};
+  // Certificates are required exactly when verifying, one per contact.
+  EXPECT_THROW(recorder.record_substep({1, 0.125, 2, true, 0}, initial_state(model),
+                                       std::vector<NodeReaction>(model.nodes.size()), contacts),
+               std::invalid_argument);
+  recorder.record_substep({1, 0.125, 2, true, 0}, initial_state(model),
+                          std::vector<NodeReaction>(model.nodes.size()), contacts, &certificates);
+  recorder.add_verification_time(0.5);
+  recorder.finish(converged_result(1, 0.125), nullptr, 0.1);
+
+  const std::vector<std::string> rows = read_lines(dir / "contacts.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  const std::vector<std::string> first = split_csv(rows[1]);
+  ASSERT_EQ(first.size(), 24u);
+  EXPECT_DOUBLE_EQ(field_value(first[20]), -2.4e-5);
+  EXPECT_DOUBLE_EQ(field_value(first[21]), 1e-6);
+  EXPECT_DOUBLE_EQ(field_value(first[22]), 2e-6);
+  EXPECT_EQ(first[23], "prism_gjk");
+  const std::vector<std::string> last = split_csv(rows[3]);
+  ASSERT_EQ(last.size(), 24u);
+  EXPECT_EQ(last[20], "");
+  EXPECT_EQ(last[23], "skipped");
+
+  const nlohmann::json summary = nlohmann::json::parse(read_text(dir / "summary.json"));
+  const nlohmann::json& v = summary.at("verification");
+  EXPECT_EQ(v.at("checked").get<long>(), 2);
+  EXPECT_EQ(v.at("skipped").get<long>(), 1);
+  EXPECT_EQ(v.at("above_tolerance").get<long>(), 1);
+  EXPECT_DOUBLE_EQ(v.at("largest_disagreement").get<double>(), 3e-6);
+  EXPECT_DOUBLE_EQ(v.at("largest_disagreement_over_tolerance").get<double>(), 1.5);
+  EXPECT_EQ(v.at("methods").at("prism_gjk").get<long>(), 1);
+  EXPECT_EQ(v.at("methods").at("tessellation_hull").get<long>(), 1);
+  EXPECT_EQ(v.at("methods").at("tessellation_bvh").get<long>(), 0);
+  EXPECT_EQ(v.at("skipped_reasons").at("a reason").get<long>(), 1);
+  EXPECT_DOUBLE_EQ(v.at("time_s").get<double>(), 0.5);
 }
 
 TEST(RunRecorder, SummaryHasEveryKeyWithItsType) {
