@@ -457,6 +457,28 @@ TEST(BenchSuiteTest, BadSuitesExitWithTwoAndWriteNothing) {
       << set.err;
 }
 
+TEST(BenchSuiteTest, SuiteVerifyPassesVerifyToEveryRun) {
+  const BenchSandbox sandbox;
+  for (const bool verify : {true, false}) {
+    const fs::path file =
+        sandbox.suite(verify ? "verified" : "unverified",
+                      std::string("[suite]\nverify = ") + (verify ? "true" : "false") + R"(
+
+[[runs]]
+scenes = ["tiny/crossing.toml"]
+formulations = ["msms", "ptp"]
+)");
+    const Suite suite = read_suite(file, sandbox.scenes());
+    EXPECT_EQ(suite.verify, verify);
+    const std::vector<SuiteRun> runs = expand_suite(suite);
+    ASSERT_EQ(runs.size(), 2u);
+    for (const SuiteRun& run : runs) {
+      EXPECT_EQ(std::count(run.arguments.begin(), run.arguments.end(), "--verify"), verify ? 1 : 0)
+          << run.name;
+    }
+  }
+}
+
 TEST(BenchSuiteTest, SweepsExpandWithTheirOverridesApplied) {
   const BenchSandbox sandbox;
   const fs::path file = sandbox.suite("sweeps", R"(
