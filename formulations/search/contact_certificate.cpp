@@ -92,7 +92,7 @@ struct SignedGap {
   double bracket = 0.0;  ///< separated: GJK upper bound − certified lower bound [m]
 };
 
-// Signed distance of two convex bodies, (7.10): for every unit v,
+// Signed distance of two convex bodies, (7.12): for every unit v,
 //   f(v) = v·(s_B(−v) − s_A(v)) = −h_A(v) − h_B(−v) ≤ signed distance,
 // with equality at the maximizing v, for separated and overlapping bodies alike.
 // Separated (FCL's GJKDistance, which never enters EPA): the distance, bracketed by
@@ -211,7 +211,7 @@ double mesh_distance(const VertexSet& a, const VertexSet& b, int theta_points, i
   return result.min_distance;
 }
 
-// Hausdorff distance of hull(element body) and the body, (7.9): ½ ‖R2 − R1‖ max|c|.
+// Hausdorff distance of hull(element body) and the body, (7.11): ½ ‖R2 − R1‖ max|c|.
 double hull_excess(const BeamSurface& surface) {
   return 0.5 * (surface.rotation(1) - surface.rotation(0)).norm() *
          surface.section().bounding_radius();

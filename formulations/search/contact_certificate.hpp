@@ -1,20 +1,20 @@
 // Certificate of the gap of one active MS-MS contact by an independent distance
-// computation (docs/formulation.md §7, "Certificate of an MS-MS gap", (7.8)–(7.10)).
+// computation (docs/formulation.md §7, "Certificate of an MS-MS gap", (7.10)–(7.12)).
 //
 // The two elements' surfaces (3.6) are rebuilt at the committed state. Then:
 //   * both elements straight with equal end rotations (middle node of a 3-node
 //     element within 1e-9 L of the chord, end rotation tensors equal within 1e-9):
 //     each is an exact section prism with the support function (7.5) ("prism_gjk");
 //   * otherwise each lateral surface is tessellated into 2 n_θ n_ζ triangles whose
-//     vertices lie on Γ, within δ (7.8) of Γ. When the convex hulls of the vertex
+//     vertices lie on Γ, within δ (7.10) of Γ. When the convex hulls of the vertex
 //     sets are apart: FCL's BVH distance (OBBRSS) of the two meshes
 //     ("tessellation_bvh"), certified to δ_A + δ_B. Otherwise the signed gap of
-//     the hulls ("tessellation_hull"), each hull within δ + h (7.9) of its body.
-// Signed gap of two convex bodies (7.10): FCL's GJKDistance when they are apart;
+//     the hulls ("tessellation_hull"), each hull within δ + h (7.11) of its body.
+// Signed gap of two convex bodies (7.12): FCL's GJKDistance when they are apart;
 // when they overlap, the maximum over unit v of −h_A(v) − h_B(−v) by ascent on
 // the sphere, never FCL's EPA (which aborts in ComputeVisiblePatch on some
-// overlapping near-parallel prisms), so no configuration is skipped for being
-// parallel. Overlapping: the value is a certified lower bound of the signed gap
+// overlapping near-parallel bodies, e.g. hulls in the paper's case 2), so no configuration is
+// skipped for being parallel. Overlapping: the value is a certified lower bound of the signed gap
 // and equals it at the maximum the ascent reaches.
 //
 // Units: lengths in metres.
@@ -59,7 +59,7 @@ ContactCertificate certify_msms_contact(const Model& model, const ModelState& st
                                         const ContactReport& report,
                                         const CertificateSettings& settings = {});
 
-/// Tessellation error bound δ (7.8) of one element's surface with end rotations
+/// Tessellation error bound δ (7.10) of one element's surface with end rotations
 /// R1, R2 for n_θ × n_ζ cells [m].
 double tessellation_error_bound(const SuperellipseSection& section, const Mat3& r1, const Mat3& r2,
                                 int theta_points, int zeta_points);

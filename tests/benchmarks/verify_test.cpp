@@ -1,5 +1,5 @@
 // `beamcontact run --verify` on the crossing-cantilever validation scenes
-// (docs/harness.md "Verification", docs/formulation.md (7.8)–(7.10)): every
+// (docs/harness.md "Verification", docs/formulation.md (7.10)–(7.12)): every
 // active MS-MS contact of every converged sub-step is certified, none disagrees
 // beyond its tolerance, contacts.csv carries the verify columns; without --verify
 // they are blank and summary.json has no "verification"; other formulations are

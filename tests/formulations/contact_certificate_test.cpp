@@ -1,5 +1,5 @@
 // The certificate of an MS-MS gap (formulations/search/contact_certificate.hpp,
-// docs/formulation.md (7.8)–(7.10)) on configurations whose exact gap is known:
+// docs/formulation.md (7.10)–(7.12)) on configurations whose exact gap is known:
 // straight crossing circular and elliptic prisms (separated and overlapping),
 // overlapping parallel prisms (where FCL's EPA aborts), and a twisted element,
 // whose surface (3.6) at mid-element has the radius r cos(φ/2).
@@ -100,7 +100,7 @@ TEST(ContactCertificateTest, TwistedElementIsCertifiedWithinTheTessellationBound
     EXPECT_LE(certificate.disagreement, certificate.tolerance) << exact_gap;
     EXPECT_FALSE(certificate.above_tolerance());
     if (exact_gap > 0.0) {
-      // Separated: the mesh distance, within δ_A + δ_B of the surfaces (7.8).
+      // Separated: the mesh distance, within δ_A + δ_B of the surfaces (7.10).
       EXPECT_LT(certificate.tolerance, 2e-3 * radius);
       EXPECT_GT(certificate.disagreement, 0.0);
     } else {
