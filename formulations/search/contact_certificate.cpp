@@ -121,27 +121,21 @@ SignedGap signed_gap(void* body_a, ccd_support_fn ccd_a, void* body_b, ccd_suppo
     w = support_b(-v) - support_a(v);
     return v.dot(w);
   };
-  // Ascent from the best start only.
-  Vec3 v = Vec3::UnitX();
-  Vec3 w = Vec3::Zero();
-  double value = -std::numeric_limits<double>::infinity();
+  // Ascent from every start (f may have several local maxima on the sphere); the
+  // step adapts: doubled after a success, halved until f grows, the turn ≤ 0.5 rad.
+  double best = -std::numeric_limits<double>::infinity();
   for (const Vec3& start : starts) {
-    Vec3 start_w;
-    const double start_value = f(start, start_w);
-    if (start_value > value) {
-      v = start;
-      w = start_w;
-      value = start_value;
-    }
-  }
-  if (std::isfinite(value)) {
+    Vec3 v = start;
+    Vec3 w;
+    double value = f(v, w);
+    double step = std::numeric_limits<double>::infinity();
     for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
       const Vec3 tangential = w - w.dot(v) * v;
       const double slope = tangential.norm();
       if (!(slope > 1e-15 * std::max(1.0, w.norm()))) break;
-      double step = 1.0 / std::max(w.norm(), 1e-300);
+      step = std::min(step, 0.5 / slope);
       bool improved = false;
-      for (int halving = 0; halving < kMaxHalvings && !improved; ++halving, step *= 0.5) {
+      for (int halving = 0; halving < kMaxHalvings && !improved; ++halving) {
         const Vec3 trial = (v + step * tangential).normalized();
         Vec3 trial_w;
         const double trial_value = f(trial, trial_w);
@@ -150,12 +144,15 @@ SignedGap signed_gap(void* body_a, ccd_support_fn ccd_a, void* body_b, ccd_suppo
           w = trial_w;
           value = trial_value;
           improved = true;
+        } else {
+          step *= 0.5;
         }
       }
       if (!improved) break;
+      step *= 2.0;
     }
+    best = std::max(best, value);
   }
-  const double best = value;
   if (result.separated) {
     result.value = distance;
     result.bracket = std::isfinite(best) ? std::max(0.0, distance - best) : 0.0;

@@ -12,10 +12,10 @@
 //     the hulls ("tessellation_hull"), each hull within δ + h (7.11) of its body.
 // Signed gap of two convex bodies (7.12): FCL's GJKDistance when they are apart;
 // when they overlap, the maximum over unit v of −h_A(v) − h_B(−v) by ascent on
-// the sphere, never FCL's EPA (which aborts in ComputeVisiblePatch on some
-// overlapping near-parallel bodies, e.g. hulls in the paper's case 2), so no configuration is
-// skipped for being parallel. Overlapping: the value is a certified lower bound of the signed gap
-// and equals it at the maximum the ascent reaches.
+// the sphere (a certified lower bound of the signed gap, equal to it at the
+// maximum). FCL's EPA is never called: it aborts in ComputeVisiblePatch on some
+// overlapping near-parallel bodies (the hulls of the paper's case 2 did), so no
+// contact is skipped for being parallel.
 //
 // Units: lengths in metres.
 #pragma once
