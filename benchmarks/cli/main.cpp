@@ -245,9 +245,9 @@ int main(int argc, char** argv) {
   run->add_flag("--no-vtk", run_arguments.no_vtk, "do not write ParaView files");
   run->add_flag("--verify", run_arguments.verify,
                 "certify the gap of every active MS-MS contact at every converged sub-step by "
-                "an independent distance (GJK/EPA on exact prisms, FCL on tessellations); "
+                "an independent distance (GJK on exact prisms, FCL on tessellations); "
                 "summary.json 'verification', contacts.csv verified_gap, verify_disagreement, "
-                "verify_method");
+                "verify_tolerance, verify_method");
   run->add_flag("--quiet", run_arguments.quiet, "no progress line");
 
   std::vector<std::string> check_files;

@@ -278,6 +278,9 @@ ContactCertificate certify_msms_contact(const Model& model, const ModelState& st
   const Vec3 across = centres - centres.dot(axis_a) * axis_a;
   if (across.norm() > 0.0) starts.push_back(across.normalized());
   const auto finish = [&](CertificateMethod method, double gap, double tolerance) {
+    if (!std::isfinite(gap) || !std::isfinite(tolerance)) {
+      return skip("non-finite independent gap");
+    }
     certificate.method = method;
     certificate.independent_gap = gap;
     certificate.disagreement = std::abs(report.gap - gap);
