@@ -14,19 +14,24 @@
 //                  iterations_per_substep_mean (0 without sub-steps), nonfinite_values_dropped;
 //                  with contact statistics also max_penetration, active_contacts_max,
 //                  local_iterations_max, contact_time_s, broad_phase_time_s, local_status_counts
-//                  {status: count}.
+//                  {status: count}; with enable_verification also verification {checked,
+//                  skipped, above_tolerance, largest_disagreement,
+//                  largest_disagreement_over_tolerance, methods, skipped_reasons, time_s}.
 //   newton.csv     substep,time,iteration,l_error,d_error             (one row per iteration)
 //   steps.csv      substep,time,iterations,converged,bisections        (converged: 1 or 0)
 //   monitors.csv   time, then per monitor M: M.ux..M.uz (x⁰ − X [m]), M.rx..M.rz (total
 //                  rotation vector [rad]), M.fx..M.fz (reaction force [N]), M.mx..M.mz
 //                  (reaction moment [N m]); a row of zeros at time 0, then one per sub-step.
 //   contacts.csv   substep,time,beam_a,element_a,beam_b,element_b,point,zeta_a,theta_a,zeta_b,
-//                  theta_b,gap,fx,fy,fz,x,y,z,status,local_iterations   (only with a
+//                  theta_b,gap,fx,fy,fz,x,y,z,status,local_iterations,verified_gap,
+//                  verify_disagreement,verify_tolerance,verify_method   (only with a
 //                  formulation; one row per active contact point: beams by name, elements by
 //                  index within the beam, `point` its index within the element pair, ζ the
 //                  convective (centerline) coordinate on each element, θ around the section
 //                  (empty for centerline formulations), force on beam A, x,y,z the contact
-//                  point on A)
+//                  point on A; the four verify columns only with enable_verification,
+//                  blank otherwise and for a skipped certificate except verify_method
+//                  "skipped")
 //   vtk/step_<k:05>.vtu and results.pvd (only when scene.output.vtk): see write_vtu below.
 //   snapshots/snapshot_<k>.csv, snapshots/index.csv (only with set_snapshot_times): the
 //                  beam surfaces at requested times for pictures, the points of the VTU
@@ -56,10 +61,12 @@
 // results.pvd are written as the sub-steps come.
 #pragma once
 
+#include <array>
 #include <condition_variable>
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -71,6 +78,7 @@
 #include "beams/static_solver.hpp"
 #include "benchmarks/harness/scene.hpp"
 #include "formulations/contact_formulation.hpp"
+#include "formulations/search/contact_certificate.hpp"
 
 namespace bc {
 
@@ -104,9 +112,21 @@ class RunRecorder {
 
   /// One converged sub-step with its committed state (increment zero), the reaction
   /// per node (size = node count) and the active contacts.
+  /// With verification enabled, `certificates` holds one certificate per contact
+  /// (same order); otherwise it must be null.
   void record_substep(const SubstepRecord& record, const ModelState& committed_state,
                       const std::vector<NodeReaction>& reactions,
-                      const std::vector<ContactReport>& contacts);
+                      const std::vector<ContactReport>& contacts,
+                      const std::vector<ContactCertificate>* certificates = nullptr);
+
+  /// Record certificates of the contacts (`beamcontact run --verify`): contacts.csv's
+  /// verified_gap, verify_disagreement, verify_method and summary.json's
+  /// "verification". Call before the first sub-step.
+  void enable_verification() { verification_ = Verification{}; }
+  /// Time spent certifying, for summary.json's verification.time_s [s].
+  void add_verification_time(double seconds) {
+    if (verification_) verification_->time_s += seconds;
+  }
 
   /// Write the last sub-step's VTU if it was skipped by vtk_every, the CSV files and
   /// summary.json. `contact_statistics` is null without contact. Call once.
@@ -156,9 +176,23 @@ class RunRecorder {
   void background_loop();
   void stop_background(bool rethrow);
   void write_pvd() const;
+  void record_certificate(const ContactCertificate& certificate);
   /// snapshots/snapshot_<k>.csv for the k-th requested time; false if non-finite.
   bool write_snapshot(const Snapshot& snapshot, std::size_t index);
   void write_due_snapshots(const Snapshot& snapshot);
+
+  /// Totals of the certificates (docs/harness.md "Verification").
+  struct Verification {
+    long checked = 0;
+    long skipped = 0;
+    long above_tolerance = 0;
+    double largest_disagreement = 0.0;
+    double largest_relative = 0.0;  ///< largest disagreement / tolerance
+    std::array<long, kCertificateMethodCount> method_counts{};
+    std::map<std::string, long> skipped_reasons;
+    double time_s = 0.0;
+  };
+  std::optional<Verification> verification_;
 
   Scene scene_;
   std::filesystem::path output_dir_;
