@@ -78,7 +78,8 @@ if(TARGET micro_benchmarks)
            COMMAND micro_benchmarks --benchmark_min_time=0.001)
   set_tests_properties(benchmark.micro_benchmarks_run PROPERTIES LABELS benchmark TIMEOUT 600)
   # The contact kernels' timed loops allocate nothing (benchmarks/micro/summarize.py --check).
-  if(BEAMCONTACT_PYTHON)
+  # Not under a sanitizer, which owns malloc (the counter is off there).
+  if(BEAMCONTACT_PYTHON AND NOT BEAMCONTACT_SANITIZE)
     add_test(NAME benchmark.contact_kernels_allocation_free
              COMMAND ${BEAMCONTACT_PYTHON} ${PROJECT_SOURCE_DIR}/benchmarks/micro/summarize.py
                      --check $<TARGET_FILE:micro_benchmarks>)

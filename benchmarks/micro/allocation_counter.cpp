@@ -9,7 +9,15 @@
 #include <cstring>
 #include <new>
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || defined(__SANITIZE_MEMORY__)
+// Sanitizers replace malloc themselves: GCC says so with __SANITIZE_*__, clang 14 only
+// through __has_feature.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define BC_UNDER_SANITIZER 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || defined(BC_UNDER_SANITIZER)
 #define BC_COUNT_ALLOCATIONS 0
 #else
 #define BC_COUNT_ALLOCATIONS 1
