@@ -37,9 +37,8 @@ FORMULATIONS = [
     ("point_to_point", ["BM_PointToPointKernel", "BM_PointToPointPair"],
      "`ptp_pair_kernel` (Kernel); `add_point_to_point_point`, the formulation's evaluation "
      "of the point with its history and its contribution to the contact manager (Pair). "
-     "The target is the kernel's; Pair adds the manager's share "
-     "(`PairEvaluation::add_contribution` value-initializes a ~10 KB "
-     "`ContactPointContribution`, a memset of about 12 % of Pair's time)"),
+     "Pair adds the manager's share (`PairEvaluation::add_contribution`, which zeroes "
+     "only the pair's own block of the contribution)"),
     ("line_to_line", ["BM_LineToLine"],
      "`LineToLineIntegrator::evaluate`: segmentation, 4 segments × `gauss` Gauss points, "
      "projections, residuals and tangents"),
