@@ -93,6 +93,26 @@ struct Evaluation {
   int active() const { return static_cast<int>(sink.size()); }
 };
 
+// Time `evaluate(previous histories)` warm (from the histories of a first evaluation)
+// or cold (no history), with the allocation probe and the point counters.
+template <class Evaluate>
+void time_pair_evaluations(benchmark::State& state, Start start, Evaluation& evaluation,
+                           const Evaluate& evaluate) {
+  const std::vector<ContactPointHistory> none;
+  evaluate(none);
+  if (evaluation.active() == 0) state.SkipWithError("benchmark pair is not in contact");
+  const std::vector<ContactPointHistory> previous = evaluation.out.histories;
+  int points = 0;
+  for (const int count : evaluation.out.status_counts()) points += static_cast<int>(count);
+  const AllocationProbe probe;
+  for (auto _ : state) {
+    evaluate(start == Start::warm ? previous : none);
+    benchmark::DoNotOptimize(evaluation.sink.data());
+  }
+  probe.report(state);
+  report(state, points, evaluation.active());
+}
+
 // ---------------------------------------------------------------------------- MS-MS
 
 void BM_Msms(benchmark::State& state, Start start) {
@@ -203,19 +223,7 @@ void BM_LineToLine(benchmark::State& state, Start start) {
     integrator.evaluate(pair.model, pair.state, pair.candidate, previous, true, 1.0, 0,
                         evaluation.out);
   };
-  const std::vector<ContactPointHistory> none;
-  evaluate(none);
-  if (evaluation.active() == 0) state.SkipWithError("benchmark pair is not in contact");
-  const std::vector<ContactPointHistory> previous = evaluation.out.histories;
-  int points = 0;
-  for (const int count : evaluation.out.status_counts()) points += static_cast<int>(count);
-  const AllocationProbe probe;
-  for (auto _ : state) {
-    evaluate(start == Start::warm ? previous : none);
-    benchmark::DoNotOptimize(evaluation.sink.data());
-  }
-  probe.report(state);
-  report(state, points, evaluation.active());
+  time_pair_evaluations(state, start, evaluation, evaluate);
 }
 BENCHMARK_CAPTURE(BM_LineToLine, warm, Start::warm)->ArgName("gauss")->Arg(2)->Arg(5)->Arg(10);
 BENCHMARK_CAPTURE(BM_LineToLine, cold, Start::cold)->ArgName("gauss")->Arg(2)->Arg(5)->Arg(10);
@@ -233,19 +241,7 @@ void all_angle(benchmark::State& state, Start start, double angle) {
     evaluation.reset(pair);
     evaluator.evaluate(pair.model, pair.state, pair.candidate, previous, true, evaluation.out);
   };
-  const std::vector<ContactPointHistory> none;
-  evaluate(none);
-  if (evaluation.active() == 0) state.SkipWithError("benchmark pair is not in contact");
-  const std::vector<ContactPointHistory> previous = evaluation.out.histories;
-  int points = 0;
-  for (const int count : evaluation.out.status_counts()) points += static_cast<int>(count);
-  const AllocationProbe probe;
-  for (auto _ : state) {
-    evaluate(start == Start::warm ? previous : none);
-    benchmark::DoNotOptimize(evaluation.sink.data());
-  }
-  probe.report(state);
-  report(state, points, evaluation.active());
+  time_pair_evaluations(state, start, evaluation, evaluate);
 }
 
 void BM_AllAngle(benchmark::State& state, Start start) { all_angle(state, start, 1.2); }

@@ -249,9 +249,7 @@ TEST(LtlContactTest, PairThroughTheFormulationMatchesFiniteDifferences) {
       const test_support::PairCheck check = test_support::check_formulation_pair(pair);
       EXPECT_GE(check.reports.size(), 3u);
       EXPECT_GT(check.smallest_gap, 1e-5) << "a point near its kink";
-      EXPECT_LT(check.errors.residual, 1e-6) << check.errors.worst_residual;
-      EXPECT_LT(check.errors.tangent, 1e-6) << check.errors.worst;
-      EXPECT_LT(check.errors.asymmetry, 1e-12);
+      test_support::expect_matches_finite_differences(check);
     }
   }
 }

@@ -282,9 +282,7 @@ TEST(PtpContactTest, PairThroughTheFormulationMatchesFiniteDifferences) {
       pair.element_type = element_type;
       const test_support::PairCheck check = test_support::check_formulation_pair(pair);
       EXPECT_EQ(check.reports.size(), 1u);
-      EXPECT_LT(check.errors.residual, 1e-6) << check.errors.worst_residual;
-      EXPECT_LT(check.errors.tangent, 1e-6) << check.errors.worst;
-      EXPECT_LT(check.errors.asymmetry, 1e-12);
+      test_support::expect_matches_finite_differences(check);
     }
   }
 }

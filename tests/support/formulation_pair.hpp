@@ -5,6 +5,8 @@
 // re-solved from scratch. Used by the FD test of each formulation's pair evaluation.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <string>
 #include <vector>
 
@@ -64,6 +66,14 @@ struct PairCheck {
   double smallest_gap = 0.0;           ///< min |g| over the reported points [m]
 };
 PairCheck check_formulation_pair(const CrossingPair& pair, double step = 1e-7);
+
+/// The assertions every pair check makes: residual and tangent within 1e-6 of the
+/// finite differences (worst entries in the message), a symmetric tangent.
+inline void expect_matches_finite_differences(const PairCheck& check) {
+  EXPECT_LT(check.errors.residual, 1e-6) << check.errors.worst_residual;
+  EXPECT_LT(check.errors.tangent, 1e-6) << check.errors.worst;
+  EXPECT_LT(check.errors.asymmetry, 1e-12);
+}
 
 /// The initial state of `model` with every node's increment [u, α] set to a fixed pattern
 /// of size ~1e-4 (m, rad): the current configuration away from the converged one.
