@@ -36,6 +36,8 @@ find_package(tomlplusplus REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(ZLIB REQUIRED)
+# NLopt installs a C-only and a C++ config under the same name: pin the C++ one.
+find_package(NLopt 2.7 REQUIRED CONFIG HINTS "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx")
 include(${PROJECT_SOURCE_DIR}/cmake/beamcontact_cholmod.cmake)
 beamcontact_find_python()
 
@@ -102,7 +104,7 @@ target_link_libraries(beams PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD)
 
 file(GLOB_RECURSE FORMULATIONS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/formulations/*.cpp)
 beamcontact_library(formulations beamcontact_formulations ${FORMULATIONS_SOURCES})
-target_link_libraries(formulations PUBLIC beams PRIVATE fcl ccd)
+target_link_libraries(formulations PUBLIC beams PRIVATE fcl ccd NLopt::nlopt_cxx)
 
 file(GLOB HARNESS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/benchmarks/harness/*.cpp)
 beamcontact_library(harness beamcontact_harness ${HARNESS_SOURCES})

@@ -75,6 +75,10 @@ struct ContactStatistics {
   long pairs_screened = 0;
   long pairs_evaluated = 0;
   double pair_evaluation_time_s = 0.0;  ///< in the formulations' pair evaluations
+  /// Global fallbacks of the local problems (MS-MS, docs/formulation.md (4.22)–(4.24))
+  /// over every contact evaluation: called, and those whose result replaced Newton's.
+  long global_searches = 0;
+  long global_search_recoveries = 0;
 };
 
 class ContactFormulation : public ForceContribution {

@@ -489,6 +489,8 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
     summary["pairs_offered"] = statistics.pairs_offered;
     summary["pairs_screened"] = statistics.pairs_screened;
     summary["pairs_evaluated"] = statistics.pairs_evaluated;
+    summary["global_searches"] = {{"called", statistics.global_searches},
+                                  {"recovered", statistics.global_search_recoveries}};
   }
   // Wall time by phase [s]: what the solve spent where (docs/harness.md).
   nlohmann::ordered_json timings = nlohmann::ordered_json::object();

@@ -338,10 +338,10 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
   }
   for (const std::string& status : status_columns) columns.push_back("local." + status);
   for (const char* column :
-       {"max_penetration", "active_contacts_max", "active_contacts_mean", "contact_force_end",
-        "reference", "error", "error_kind", "force_error", "displacement_error", "reaction_error",
-        "penetration_difference", "analytic_force", "scene_reference_error",
-        "scene_reference_passed", "remark"}) {
+       {"global_searches", "global_recoveries", "max_penetration", "active_contacts_max",
+        "active_contacts_mean", "contact_force_end", "reference", "error", "error_kind",
+        "force_error", "displacement_error", "reaction_error", "penetration_difference",
+        "analytic_force", "scene_reference_error", "scene_reference_passed", "remark"}) {
     columns.push_back(column);
   }
   for (const std::string& key : pair_keys) columns.push_back(key);
@@ -402,6 +402,9 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     for (const std::string& s : status_columns) {
       cell["local." + s] = integer_cell(number_at(counts, s));
     }
+    const json& global = object_at(summary, "global_searches");
+    cell["global_searches"] = integer_cell(number_at(global, "called"));
+    cell["global_recoveries"] = integer_cell(number_at(global, "recovered"));
     cell["max_penetration"] = number_cell(number_at(summary, "max_penetration"));
     const json& contacts = object_at(record, "contacts");
     cell["active_contacts_max"] = integer_cell(number_at(contacts, "active_max"));

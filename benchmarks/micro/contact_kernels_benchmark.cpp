@@ -10,6 +10,8 @@
 //                     pair turned to 15°, ω = 0.5, line and point parts both evaluated
 //   node_to_surface   nts_pair_kernel (nts_pair_kernel.hpp, §11), A the slave, 4 × 8,
 //                     8 × 16 and 16 × 32 slave points
+// and building blocks: the MS-MS local solve, its global fallback (4.22)–(4.23) and
+// one superellipse point.
 // "warm": every point starts from the history of the previous evaluation (a Newton
 // iteration of a continuing contact); "cold": no history (a new pair, chord guesses).
 // Settings: the formulations' defaults for [contact] penalty ε = 1e5 N/m (as read by
@@ -30,6 +32,7 @@
 #include "benchmarks/micro/benchmark_pair.hpp"
 #include "formulations/all_angle/all_angle_contact.hpp"
 #include "formulations/line_to_line/ltl_contact.hpp"
+#include "formulations/msms/msms_global_search.hpp"
 #include "formulations/msms/msms_pair_kernel.hpp"
 #include "formulations/node_to_surface/nts_pair_kernel.hpp"
 #include "formulations/point_to_point/ptp_contact.hpp"
@@ -313,6 +316,35 @@ void BM_MsmsLocalSolveWarm(benchmark::State& state) {
   probe.report(state);
 }
 BENCHMARK(BM_MsmsLocalSolveWarm);
+
+// The global fallback of the MS-MS local problem on the benchmark pair (called only
+// when the local Newton is distrusted, (4.24)): DIRECT-L and BOBYQA on (4.22), and
+// one evaluation of the signed distance (4.23) it is made of.
+void BM_MsmsGlobalStart(benchmark::State& state) {
+  const BenchmarkPair pair;
+  const BeamSurface a(pair.a), b(pair.b);
+  int evaluations = 0;
+  for (auto _ : state) {
+    const MsmsGlobalStart start = msms_global_start(a, b, 1.1);
+    benchmark::DoNotOptimize(start.c.data());
+    evaluations = start.evaluations;
+  }
+  state.counters["evaluations"] = evaluations;
+}
+BENCHMARK(BM_MsmsGlobalStart)->Unit(benchmark::kMicrosecond);
+
+void BM_MsmsSurfaceProjection(benchmark::State& state) {
+  const BenchmarkPair pair;
+  const BeamSurface a(pair.a), b(pair.b);
+  const Vec3 p = a.position(0.1, 1.0);
+  const AllocationProbe probe;
+  for (auto _ : state) {
+    const SurfaceProjection projection = project_on_surface(b, p, 1.1);
+    benchmark::DoNotOptimize(projection.signed_distance);
+  }
+  probe.report(state);
+}
+BENCHMARK(BM_MsmsSurfaceProjection);
 
 void BM_SuperellipsePoint(benchmark::State& state) {
   const SuperellipseSection section(0.15, 0.1, 2.5);

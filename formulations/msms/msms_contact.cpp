@@ -31,10 +31,20 @@ MsmsSettings read_msms_settings(const Model&, const ContactSettings& settings,
       reader.number_in("local_tolerance", msms.local.tolerance, 0.0, 1e-2, true, false);
   msms.local.max_iterations =
       reader.integer_in("local_max_iterations", msms.local.max_iterations, 1, 100000);
+  msms.local.global_fallback = reader.boolean("global_fallback", msms.local.global_fallback);
+  msms.local.global_evaluations =
+      reader.integer_in("global_evaluations", msms.local.global_evaluations, 10, 1000000);
   // Points slightly beyond an element end act as contacts ("possible neighbours",
   // (6.5)); the manager decides which pair carries them.
   msms.local.zeta_tolerance = kPossibleNeighbourZeta;
   return msms;
+}
+
+ContactStatistics MsmsContact::statistics() const {
+  ContactStatistics statistics = ElementPairContact::statistics();
+  statistics.global_searches = global_searches_;
+  statistics.global_search_recoveries = global_search_recoveries_;
+  return statistics;
 }
 
 MsmsContact::MsmsContact(const Model& model, const ContactSettings& settings, MsmsSettings msms,
@@ -79,6 +89,8 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
   const MsmsLocalSolution& local = result.local;
 
   out.count_local_problem(local.status, local.iterations);
+  global_searches_ += local.global_search ? 1 : 0;
+  global_search_recoveries_ += local.global_search_recovered ? 1 : 0;
   out.dof_count = 24;
   end_node_dofs(model, pair.element_a, out.dofs, 0);
   end_node_dofs(model, pair.element_b, out.dofs, 12);
@@ -147,7 +159,8 @@ FormulationEntry msms_formulation_entry() {
   entry.capability = {"superellipse n ≥ 2 (circle, ellipse, near-rectangle)",
                       "all; near-parallel pairs act on one point (reported near_parallel)", "1",
                       "N/m"};
-  entry.setting_keys = {"penalty", "local_tolerance", "local_max_iterations"};
+  entry.setting_keys = {"penalty", "local_tolerance", "local_max_iterations", "global_fallback",
+                        "global_evaluations"};
   bind_formulation<MsmsContact>(entry, &read_msms_settings);
   return entry;
 }

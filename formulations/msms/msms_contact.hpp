@@ -33,7 +33,8 @@ struct MsmsSettings {
   MsmsLocalOptions local;
 };
 
-/// Read [contact.msms] (keys: penalty, local_tolerance, local_max_iterations).
+/// Read [contact.msms] (keys: penalty, local_tolerance, local_max_iterations,
+/// global_fallback, global_evaluations).
 MsmsSettings read_msms_settings(const Model& model, const ContactSettings& settings,
                                 const SettingsReader& reader);
 
@@ -43,6 +44,8 @@ class MsmsContact final : public ElementPairContact {
               SettingsUsed used);
   std::string_view name() const override { return "msms"; }
   SettingsUsed settings_used() const override { return used_; }
+  /// The manager's counters and the global fallbacks of the local problems.
+  ContactStatistics statistics() const override;
 
  protected:
   void evaluate_pair(const Model& model, const ModelState& state, const CandidatePair& pair,
@@ -55,6 +58,8 @@ class MsmsContact final : public ElementPairContact {
  private:
   MsmsSettings settings_;
   SettingsUsed used_;
+  long global_searches_ = 0;
+  long global_search_recoveries_ = 0;
 };
 
 /// The registry entry of MS-MS (formulations/registry.cpp).

@@ -1,6 +1,7 @@
 // MS-MS local problem (docs/formulation.md §4, (4.1)–(4.18)); the algorithm is
 // described in msms_local_problem.hpp.
 #include "formulations/msms/msms_local_problem.hpp"
+#include "formulations/msms/msms_global_search.hpp"
 
 #include "formulations/msms/msms_local_problem_internal.hpp"
 #include "formulations/search/centerline.hpp"
@@ -32,7 +33,6 @@ constexpr double kOutsideSlack = 1e-3;    // |ζ| > 1 + zeta_tolerance + this: a
 constexpr int kMaxOutsideIterations = 8;  // consecutive minimization iterates outside: stop
 constexpr double kArmijo = 1e-4;
 constexpr int kMaxBacktracks = 40;
-constexpr double kAntiParallel = 1e-6;    // n_A·n_B ≤ −1 + this: normals anti-parallel
 constexpr double kSingularStep = 1e-10;   // σ/σ_max below this: a singular direction (4.9')
 constexpr double kCrossingChords = 1e-6;  // |ĥ_A × ĥ_B| above this: chords cross (4.15')
 constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -55,6 +55,15 @@ Vec4 wrapped(Vec4 c) {
 }
 
 Vec4 column_scaling(const MsmsLocalEvaluation& ev) { return msms_column_scaling(ev); }
+
+// A point with |g| ≤ τ_int ℓ is a tangential touch only if its normals are
+// anti-parallel to the local tolerance, 1 + ν_A·ν_B ≤ max(τ, 4ε) (4.17a): on the
+// intersection curve of a shallow overlap of depth δ the normals differ by an angle
+// ψ ≈ √(2δκ), so a looser test would accept a point of that curve as the contact
+// and lose the penetration δ ≈ ψ²/(2κ).
+bool touch_normals_anti_parallel(const Context& ctx, const Vec3& normal_a, const Vec3& normal_b) {
+  return 1.0 + normal_a.dot(normal_b) <= std::max(ctx.options.tolerance, 4.0 * kEps);
+}
 
 double residual_tolerance(const Context& ctx, const MsmsLocalEvaluation& ev) {
   return std::max(ctx.options.tolerance * ctx.section_size,
@@ -356,7 +365,7 @@ void classify(const Context& ctx, const Vec4& c, const MsmsLocalEvaluation& ev,
   const bool all_finite = finite(ev) && out.normal_a.allFinite() && out.normal_b.allFinite() &&
                           std::isfinite(out.near_parallel_measure);
   const bool tiny_gap = intersecting(ctx, ev);
-  const bool anti_parallel = out.normal_a.dot(out.normal_b) <= -1.0 + kAntiParallel;
+  const bool anti_parallel = touch_normals_anti_parallel(ctx, out.normal_a, out.normal_b);
   const bool phase_converged =
       outcome == PhaseOutcome::converged || outcome == PhaseOutcome::intersection;
   const double zeta_limit = 1.0 + ctx.options.zeta_tolerance;
@@ -414,7 +423,7 @@ bool saddle_search_from_scratch(const Context& ctx, const Vec4* starts, int star
     classify(ctx, c, candidate_ev, polish, candidate);
     if (candidate.status == LocalStatus::intersection_root || !candidate.residual_converged ||
         (intersecting(ctx, candidate_ev) &&
-         candidate.normal_a.dot(candidate.normal_b) > -1.0 + kAntiParallel)) {
+         !touch_normals_anti_parallel(ctx, candidate.normal_a, candidate.normal_b))) {
       continue;
     }
     if (best_of_all && !(candidate.normal_a.dot(candidate.normal_b) < 0.0)) continue;
@@ -589,15 +598,23 @@ MsmsLocalSolution solve_msms_local_problem(const ElementSurfaceNodes& a,
                                             options);
 }
 
-MsmsLocalSolution internal::solve_msms_local_problem(const BeamSurface& a, const BeamSurface& b,
-                                                     const Eigen::Vector4d& start,
-                                                     bool was_penetrating,
-                                                     const MsmsLocalOptions& options,
-                                                     MsmsLocalEvaluation* final_evaluation) {
-  const Context ctx{a, b, options, section_size(a, b)};
+namespace {
+
+// A solution that solves the problem: converged, or near_parallel with (4.7) at its
+// point and opposed normals (a contact configuration; (4.18)).
+bool solved(const MsmsLocalSolution& s) {
+  return s.status == LocalStatus::converged ||
+         (s.status == LocalStatus::near_parallel && s.residual_converged &&
+          s.normal_a.dot(s.normal_b) < 0.0);
+}
+
+// Phases 1, 2a and 2b from `start` (header comment).
+MsmsLocalSolution solve_by_local_newton(const Context& ctx, const Eigen::Vector4d& start,
+                                        bool was_penetrating, MsmsLocalEvaluation& ev) {
+  const BeamSurface& a = ctx.a;
+  const BeamSurface& b = ctx.b;
+  const MsmsLocalOptions& options = ctx.options;
   MsmsLocalSolution out;
-  MsmsLocalEvaluation local_ev;
-  MsmsLocalEvaluation& ev = final_evaluation != nullptr ? *final_evaluation : local_ev;
   int iterations = 0;
   const bool stale_start =
       !was_penetrating && beyond(start, 1.0 + options.zeta_tolerance + kOutsideMargin);
@@ -658,6 +675,58 @@ MsmsLocalSolution internal::solve_msms_local_problem(const BeamSurface& a, const
   ev = evaluate_msms_local(a, b, c);
   classify(ctx, c, ev, outcome, out);
   out.iterations = iterations;
+  return out;
+}
+
+// Phase 2c: the Newton polish from the global minimizer of (4.22); false if it finds
+// no classified point.
+bool polish_global_start(const Context& ctx, const MsmsGlobalStart& global,
+                         MsmsLocalSolution& candidate, int& iterations, MsmsLocalEvaluation& ev) {
+  Vec4 c = global.c;
+  if (global.signed_distance >= 0.0) {
+    const PhaseOutcome outcome = minimize_distance(ctx, c, iterations, ev);
+    if (outcome != PhaseOutcome::intersection) {
+      classify(ctx, c, ev, outcome, candidate);
+      return true;
+    }
+    c = global.c;
+  }
+  return saddle_search_from_scratch(ctx, &c, 1, false, candidate, iterations, ev);
+}
+
+}  // namespace
+
+MsmsLocalSolution internal::solve_msms_local_problem(const BeamSurface& a, const BeamSurface& b,
+                                                     const Eigen::Vector4d& start,
+                                                     bool was_penetrating,
+                                                     const MsmsLocalOptions& options,
+                                                     MsmsLocalEvaluation* final_evaluation) {
+  const Context ctx{a, b, options, section_size(a, b)};
+  MsmsLocalEvaluation local_ev;
+  MsmsLocalEvaluation& ev = final_evaluation != nullptr ? *final_evaluation : local_ev;
+  MsmsLocalSolution out = solve_by_local_newton(ctx, start, was_penetrating, ev);
+  if (!options.global_fallback || was_penetrating ||
+      !needs_msms_global_search(a.nodes(), b.nodes(), out)) {
+    return out;
+  }
+  out.global_search = true;
+  BoxMinimizerOptions search;
+  search.global_evaluations = options.global_evaluations;
+  search.local_evaluations = options.global_evaluations / 2;
+  const MsmsGlobalStart global = msms_global_start(a, b, 1.0 + options.zeta_tolerance, search);
+  if (!global.found) return out;
+  MsmsLocalSolution candidate;
+  MsmsLocalEvaluation candidate_ev;
+  int iterations = 0;
+  const bool classified = polish_global_start(ctx, global, candidate, iterations, candidate_ev);
+  if (classified && solved(candidate) && !solved(out)) {
+    candidate.iterations = out.iterations + iterations;
+    candidate.global_search = true;
+    candidate.global_search_recovered = true;
+    ev = candidate_ev;
+    return candidate;
+  }
+  out.iterations += iterations;
   return out;
 }
 

@@ -53,13 +53,23 @@
 //     far-side critical points, e.g. A's back against B's back, which also have s < 0
 //     and anti-parallel normals);
 //     otherwise the search goes on (step 1 leaves it, step 2 tries the next start).
+//  2c. Global fallback ((4.22)–(4.24), msms_global_search.hpp; options.global_fallback):
+//     when a pair without penetrating history ends not_converged, intersection_root or
+//     near_parallel without r = 0 and opposed normals, and the capsules around its
+//     chords overlap, the signed distance of A's surface to B's is minimized over A's
+//     box by NLopt (DIRECT-L, BOBYQA polish); from the minimizer and its projection on
+//     B the minimization (Φ ≥ 0) or the saddle search 2b (Φ < 0) is run once more. Its
+//     result replaces the first only if it is converged (or near_parallel with r = 0
+//     and opposed normals) and the first was not; global_search /
+//     global_search_recovered tell.
 //  3. Classification of the final point (first match wins; docs/formulation.md §4
 //     "Classification"):
 //        not_converged       non-finite values
 //        outside_element     |ζ_A| or |ζ_B| > 1 + zeta_tolerance, or the iterate left
 //                            the element (see "Leaving the element" below)
 //        intersection_root   |g| ≤ intersection_tolerance·ℓ and the normals are not
-//                            anti-parallel (n_A·n_B > −1 + 1e-6)
+//                            anti-parallel to the local tolerance (4.17a):
+//                            1 + n_A·n_B > max(tolerance, 4ε)
 //        near_parallel       min |eig(D H D)| ≤ near_parallel_tolerance · |g|/ℓ (4.17) (tested
 //                            first with the bound 1/‖(D H D)⁻¹‖_F ≥ min|λ|/2, the 4×4
 //                            eigen-solve only when that bound does not clear it)
@@ -120,6 +130,10 @@ struct MsmsLocalOptions {
   double intersection_tolerance = 1e-9;   ///< |g| below this × ℓ: on an intersection curve
   double near_parallel_tolerance = 1e-6;  ///< see the header comment (dimensionless)
   double zeta_tolerance = 1e-10;          ///< |ζ| ≤ 1 + this counts as inside the element
+  /// After a local solution that (4.24) distrusts, the global search (4.22) and a Newton
+  /// polish from its minimizer (msms_global_search.hpp); kept if it solves the problem.
+  bool global_fallback = true;
+  int global_evaluations = 150;  ///< DIRECT-L evaluation cap of the global search
 };
 
 struct MsmsLocalSolution {
@@ -135,8 +149,10 @@ struct MsmsLocalSolution {
   /// min |eig(D H D)| / (|g|/ℓ): exact when ≤ 2·near_parallel_tolerance, otherwise the
   /// lower bound 1/‖(D H D)⁻¹‖_F / (|g|/ℓ), within a factor 2 of it (no eigen-solve)
   double near_parallel_measure = 0.0;
-  bool residual_converged = false;  ///< r(c) = 0 to the tolerance at the returned c
-  bool in_contact = false;          ///< the pair acts (header comment, step 3)
+  bool residual_converged = false;       ///< r(c) = 0 to the tolerance at the returned c
+  bool in_contact = false;               ///< the pair acts (header comment, step 3)
+  bool global_search = false;            ///< the global fallback (4.22)–(4.24) was called
+  bool global_search_recovered = false;  ///< and its polished minimizer replaced the solution
 };
 
 /// Start for a pair without history (4.15)–(4.16), (4.15'): closest points of the two

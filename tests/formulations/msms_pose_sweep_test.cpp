@@ -251,6 +251,9 @@ struct Tally {
   int converged = 0;
   double worst_converged_residual = 0.0;  // / tolerance
   double worst_agree_gap_error = 0.0;     // / ℓ
+  int global_searches = 0;                // the fallback (4.22)–(4.24) was called
+  int global_recoveries = 0;              // and replaced the local Newton's result
+  int global_recoveries_disagreeing = 0;  // of those, not agreeing with the oracle
 };
 
 int status_index(LocalStatus status) { return static_cast<int>(status); }
@@ -365,6 +368,9 @@ TEST(MsmsPoseSweepTest, EverySolveAgreesWithTheExactGapOrExplainsWhy) {
         tally.worst_agree_gap_error =
             std::max(tally.worst_agree_gap_error, std::abs(s.gap - pose.reference.gap) / pose.size);
       }
+      tally.global_searches += s.global_search ? 1 : 0;
+      tally.global_recoveries += s.global_search_recovered ? 1 : 0;
+      tally.global_recoveries_disagreeing += s.global_search_recovered && is_failure(outcome);
       if (is_failure(outcome)) {
         (pose.angle == 0.0 ? parallel_failures : failures)
             .push_back(describe(index, start, pose, s, outcome));
@@ -392,6 +398,9 @@ TEST(MsmsPoseSweepTest, EverySolveAgreesWithTheExactGapOrExplainsWhy) {
   table << "converged solves " << tally.converged << ", worst scaled residual / tolerance "
         << tally.worst_converged_residual << "; worst |gap error|/l of agreeing solves "
         << tally.worst_agree_gap_error << "\n"
+        << "global fallback: called " << tally.global_searches << ", recovered "
+        << tally.global_recoveries << " (disagreeing " << tally.global_recoveries_disagreeing
+        << ")\n"
         << "disagreements: crossing axes " << failures.size() << ", parallel axes "
         << parallel_failures.size() << " (known limitation)\n";
   std::cout << table.str();
@@ -401,12 +410,17 @@ TEST(MsmsPoseSweepTest, EverySolveAgreesWithTheExactGapOrExplainsWhy) {
   }
   EXPECT_LE(tally.worst_converged_residual, 1.0);
   EXPECT_TRUE(failures.empty()) << failures.size() << " unexplained disagreements";
+  // The global fallback (4.22)–(4.24) is called on the solves Newton fails and what it
+  // returns agrees with the oracle: without it 51 parallel solves were lost, with it 9.
+  EXPECT_GE(tally.global_recoveries, 40);
+  EXPECT_EQ(tally.global_recoveries_disagreeing, 0);
   // Known limitation (docs/formulation.md §4, "The pose sweep"): penetrating parallel
-  // pairs, mostly without history, whose least-penetration root fails the far-side
-  // test (4.11) or is reached from none of the starts (4.15'') end on a deeper root or
-  // without one. None of these is `converged` (the residual check above), and the
-  // count may only go down: 65 of 3750 parallel solves when this was written.
-  EXPECT_LE(parallel_failures.size(), 65u) << "parallel: " << parallel_failures.size();
+  // pairs without history whose least-penetration root is reached from none of the
+  // starts end on a deeper root (`near_parallel`, acting) or, after the fallback,
+  // still without one. None of these is `converged` (the residual check above), and
+  // the count may only go down: 65 of 3750 parallel solves without the fallback, 23
+  // with it (14 deeper roots, 9 lost) when this was written.
+  EXPECT_LE(parallel_failures.size(), 23u) << "parallel: " << parallel_failures.size();
 }
 
 }  // namespace
