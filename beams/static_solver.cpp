@@ -178,6 +178,11 @@ double roundoff_force(const Model& model, double size) {
   return 16.0 * std::numeric_limits<double>::epsilon() * stiffness * size / shortest;
 }
 
+// (2.25b): the tangent's round-off floor is accepted as a tolerance only while it is
+// at most this fraction of the largest residual entry (reactions included), so that
+// an accepted iterate balances the forces to 10⁻⁵ or better; a stiffer penalty fails.
+constexpr double kRoundoffFloorCap = 1e-5;
+
 double model_size(const Model& model) {
   if (model.nodes.empty()) return 1.0;
   Vec3 lo = model.nodes.front().reference_position, hi = lo;
@@ -328,9 +333,10 @@ class Solver {
         observer_.on_iteration(NewtonRecord{substep, time, iteration, l_error, d_error});
       }
       if (iteration == 0) outcome.first_l_error = l_error;
-      const bool converged = settings.convergence == ConvergenceTest::paper
-                                 ? paper_test(iteration, l_error, outcome.first_l_error)
-                                 : strict_test(iteration, l_error, d_error, residual);
+      const bool converged =
+          settings.convergence == ConvergenceTest::paper
+              ? paper_test(iteration, l_error, outcome.first_l_error)
+              : strict_test(iteration, l_error, d_error, residual, constraints.constrained);
       if (converged) {
         outcome.converged = true;
         return outcome;
@@ -374,16 +380,25 @@ class Solver {
     }
   }
 
-  // (2.25): L ≤ τ and (k = 0 or D ≤ τ_D X or L ≤ 10⁻³ τ), τ from (2.24).
-  bool strict_test(int iteration, double l_error, double d_error,
-                   const Eigen::VectorXd& residual) const {
+  // (2.25): L ≤ τ and (k = 0 or D ≤ τ_D X or L ≤ 10⁻³ τ), τ from (2.24); or (2.25b):
+  // the tangent's round-off floor τ_K (2.24b) lies above τ, is at most 10⁻⁵ of the
+  // largest residual entry, and L ≤ τ_K.
+  bool strict_test(int iteration, double l_error, double d_error, const Eigen::VectorXd& residual,
+                   const std::vector<char>& constrained) const {
     const SolverSettings& settings = model_.solver;
     const double force_scale = residual.lpNorm<Eigen::Infinity>();
     const double tolerance = std::max(
         {settings.residual_tolerance, settings.relative_tolerance * force_scale, roundoff_});
     const bool small_increment = d_error <= settings.increment_tolerance * size_;
-    return l_error <= tolerance &&
-           (iteration == 0 || small_increment || l_error <= 1e-3 * tolerance);
+    if (l_error <= tolerance &&
+        (iteration == 0 || small_increment || l_error <= 1e-3 * tolerance)) {
+      return true;
+    }
+    // (2.25b); τ_K is only computed where it could accept.
+    const double floor_cap = kRoundoffFloorCap * force_scale;
+    if (l_error > floor_cap) return false;
+    const double floor = internal::tangent_roundoff_floor(assembly_, constrained, size_);
+    return floor > tolerance && floor <= floor_cap && l_error <= floor;
   }
 
   // (2.25a), the paper code's test: L ≤ max(κ · mean of the first-iteration L-errors
@@ -539,6 +554,25 @@ class Solver {
 };
 
 }  // namespace
+
+namespace internal {
+
+double tangent_roundoff_floor(const SystemAssembly& assembly, const std::vector<char>& constrained,
+                              double size) {
+  std::vector<double> row_sums(static_cast<std::size_t>(assembly.dof_count()), 0.0);
+  for (const auto& entry : assembly.triplets()) {
+    const double scale = entry.col() % kDofsPerNode < 3 ? size : 1.0;
+    row_sums[static_cast<std::size_t>(entry.row())] += std::abs(entry.value()) * scale;
+  }
+  double largest = 0.0;
+  for (std::size_t dof = 0; dof < row_sums.size(); ++dof) {
+    if (dof < constrained.size() && constrained[dof]) continue;
+    largest = std::max(largest, row_sums[dof]);
+  }
+  return std::numeric_limits<double>::epsilon() * largest;
+}
+
+}  // namespace internal
 
 SolveResult solve_static(const Model& model, ModelState& state, ForceContribution* contact,
                          const SolveObserver& observer) {

@@ -11,11 +11,13 @@
 // (2.24) is tol = max(residual_tolerance, relative_tolerance · largest residual entry
 // of the current iteration including reactions, 16 ε E A X / h: the round-off level
 // of the element forces, with E A the largest section stiffness, X the model size and
-// h the shortest element). A sub-step fails on NaN/Inf, on the iteration cap, on a
-// failed force contribution, on a singular tangent or on a rotation step above 0.9π
-// (1.8). NaN/Inf is looked for in the residual, the tangent and the Newton increment
-// (the state it would produce) of every iteration; such an attempt is bisected like
-// any failed one, counted in SolveResult::nonfinite_attempts and named in the failure.
+// h the shortest element). Where the round-off floor of the assembled tangent (2.24b)
+// lies above that tolerance (stiff penalties) and is at most 1e-5 of the largest
+// residual entry, an iterate at or below that floor converges too (2.25b). A sub-step fails on
+// NaN/Inf, on the iteration cap, on a failed force contribution, on a singular tangent or on a
+// rotation step above 0.9π (1.8). NaN/Inf is looked for in the residual, the tangent and the Newton
+// increment (the state it would produce) of every iteration; such an attempt is bisected like any
+// failed one, counted in SolveResult::nonfinite_attempts and named in the failure.
 #pragma once
 
 #include <functional>
@@ -86,6 +88,15 @@ namespace internal {
 /// for the current state, added into `assembly` ((2.11), (2.12)). Not part of the API:
 /// the solver's first assembly phase, exposed for the micro-benchmarks and tests.
 void assemble_beams(const Model& model, const ModelState& state, SystemAssembly& assembly);
+
+/// Round-off floor of the residual read off the assembled tangent (docs/formulation.md
+/// (2.24b)): ε_mach · max over the free rows i of Σ_j |K_ij| s_j, the sum over every
+/// tangent entry added (duplicates counted separately), s_j = `size` [m] for a
+/// translation DOF and 1 rad for a rotation DOF. It is the change of the residual
+/// when every DOF moves by its own rounding unit: a residual below it cannot be told
+/// from zero. 0 without tangent entries. `constrained` has one entry per global DOF.
+double tangent_roundoff_floor(const SystemAssembly& assembly, const std::vector<char>& constrained,
+                              double size);
 
 }  // namespace internal
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace bc {
 namespace {
@@ -52,8 +53,14 @@ CrossingCantilevers crossing_cantilevers(const Scene& scene) {
   const Beam& b = model.beams[1];
   const Vec3 tangent_a = straight_tangent(model, a);
   const Vec3 tangent_b = straight_tangent(model, b);
-  if (std::abs(tangent_a.dot(tangent_b)) > 1e-9) {
-    throw std::invalid_argument("the beams do not cross at right angles");
+  if (std::abs(tangent_a.z()) > 1e-9 || std::abs(tangent_b.z()) > 1e-9) {
+    throw std::invalid_argument("the beams are not horizontal (perpendicular to global z)");
+  }
+  // sin of the angle between the axes in plan: below 1e-9 the crossing point is not
+  // determined to better than round-off (parallel beams touch along a line).
+  const double cross = tangent_a.x() * tangent_b.y() - tangent_a.y() * tangent_b.x();
+  if (std::abs(cross) < 1e-9) {
+    throw std::invalid_argument("the beams are parallel: no crossing point");
   }
   for (const Beam* beam : {&a, &b}) {
     if (!clamped_at(model, beam->nodes.front())) {
@@ -86,10 +93,20 @@ CrossingCantilevers crossing_cantilevers(const Scene& scene) {
   CrossingCantilevers g;
   const Vec3 clamp_a = model.nodes[a.nodes.front()].reference_position;
   const Vec3 clamp_b = model.nodes[b.nodes.front()].reference_position;
-  g.length_a = (clamp_b - clamp_a).dot(tangent_a);
-  g.length_b = (clamp_a - clamp_b).dot(tangent_b);
+  // The crossing in plan: clamp_a + L_A t_A = clamp_b + L_B t_B in x and y (7.4a).
+  const Vec3 offset = clamp_b - clamp_a;
+  g.length_a = (offset.x() * tangent_b.y() - offset.y() * tangent_b.x()) / cross;
+  g.length_b = (offset.x() * tangent_a.y() - offset.y() * tangent_a.x()) / cross;
   if (!(g.length_a > 0.0) || !(g.length_b > 0.0)) {
     throw std::invalid_argument("the crossing is not beyond both clamps along the beams");
+  }
+  for (const auto& [beam, length] : {std::pair{&a, g.length_a}, std::pair{&b, g.length_b}}) {
+    const double beam_length = (model.nodes[beam->nodes.back()].reference_position -
+                                model.nodes[beam->nodes.front()].reference_position)
+                                   .norm();
+    if (length > beam_length) {
+      throw std::invalid_argument("the crossing is beyond the end of beam '" + beam->name + "'");
+    }
   }
   const SuperellipseSection& section_a = model.sections[a.section].section;
   const SuperellipseSection& section_b = model.sections[b.section].section;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <map>
 #include <optional>
 #include <set>
@@ -252,8 +253,16 @@ std::string run_remark(const json& record, const json* reference) {
     if (failure.size() > 160) failure = failure.substr(0, 157) + "...";
     return "did not converge" + (failure.empty() ? std::string() : ": " + failure);
   }
-  if (reference == nullptr || text_at(record, "formulation") == "none") return "";
+  if (text_at(record, "formulation") == "none") return "";
   const std::optional<double> active = number_at(object_at(record, "contacts"), "active_max");
+  const std::optional<double> analytic = number_at(record, "analytic_force");
+  if (reference == nullptr && analytic && *analytic > 0.0 && active && *active <= 0.0) {
+    std::ostringstream text;
+    text << "no contact found (the closed form has F = " << std::setprecision(4) << *analytic
+         << " N)";
+    return text.str();
+  }
+  if (reference == nullptr) return "";
   const std::optional<double> reference_active =
       number_at(object_at(*reference, "contacts"), "active_max");
   if (!active || *active > 0.0 || !reference_active || *reference_active <= 0.0) return "";
@@ -341,7 +350,8 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
        {"max_penetration", "active_contacts_max", "active_contacts_mean", "contact_force_end",
         "reference", "error", "error_kind", "force_error", "displacement_error", "reaction_error",
         "penetration_difference", "analytic_force", "scene_reference_error",
-        "scene_reference_passed", "remark"}) {
+        "scene_reference_passed", "remark", "verify_checked", "verify_above_tolerance",
+        "verify_largest_disagreement"}) {
     columns.push_back(column);
   }
   for (const std::string& key : pair_keys) columns.push_back(key);
@@ -493,6 +503,14 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
       const auto found = by_name.find(text_at(compared, "run"));
       cell["remark"] = text_cell(
           run_remark(record, kind == "run" && found != by_name.end() ? found->second : nullptr));
+    }
+
+    {
+      const json& verification = object_at(summary, "verification");
+      cell["verify_checked"] = integer_cell(number_at(verification, "checked"));
+      cell["verify_above_tolerance"] = integer_cell(number_at(verification, "above_tolerance"));
+      cell["verify_largest_disagreement"] =
+          number_cell(number_at(verification, "largest_disagreement"));
     }
 
     for (const std::string& key : pair_keys) cell[key] = number_cell(number_at(summary, key));
@@ -770,26 +788,46 @@ void write_suite_readme(const fs::path& file, const SuiteTable& table,
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return text_of(table.at(a, "scene_name")) < text_of(table.at(b, "scene_name"));
     });
+    bool certified = false;
+    for (const std::size_t r : order) {
+      certified = certified || !text_of(table.at(r, "verify_checked")).empty();
+    }
+    std::vector<std::string> columns{"scene",      "formulation",         "converged", "Newton",
+                                     "bisections", "max penetration [m]", "error",     "kind"};
+    if (certified) columns.push_back("certified gaps off / checked");
+    columns.insert(columns.end(), {"solve [s]", "remark"});
     out << "\n## Formulations compared\n\n"
         << "Per scene, every formulation that ran it: converged, Newton iterations, bisections, "
         << "max penetration [m], the headline error against the scene's reference (kind as in "
-        << "the next table), solve time [s], and a remark where the result says little: the run "
+        << "the next table), "
+        << (certified ? "with `verify` the certified MS-MS gaps that disagree beyond their "
+                        "tolerance / the gaps certified (`summary.json` `verification`; "
+                        "– for other formulations), "
+                      : "")
+        << "solve time [s], and a remark where the result says little: the run "
         << "did not converge (its reason), or it converged without finding the contact its "
-        << "reference found (how its local problems ended, from its status counters).\n\n"
-        << header_row({"scene", "formulation", "converged", "Newton", "bisections",
-                       "max penetration [m]", "error", "kind", "solve [s]", "remark"});
+        << "reference found (how its local problems ended, from its status counters) or the "
+        << "closed form predicts.\n\n"
+        << header_row(columns);
     for (const std::size_t r : order) {
       std::string formulation = text_of(table.at(r, "formulation"));
       const std::string sweep = sweep_text(records[r]);
       if (!sweep.empty()) formulation += " / " + sweep;
       const std::string status = text_of(table.at(r, "status"));
       const std::string remark = text_of(table.at(r, "remark"));
-      out << join_row({text_of(table.at(r, "scene_name")), formulation,
-                       status == "converged" ? "yes" : "**no**",
-                       human(table.at(r, "newton_iterations")), human(table.at(r, "bisections")),
-                       scientific(table.at(r, "max_penetration")), scientific(table.at(r, "error")),
-                       human(table.at(r, "error_kind")), human(table.at(r, "solve_time_s"), 3),
-                       remark.empty() ? "–" : remark});
+      std::vector<std::string> row{
+          text_of(table.at(r, "scene_name")),       formulation,
+          status == "converged" ? "yes" : "**no**", human(table.at(r, "newton_iterations")),
+          human(table.at(r, "bisections")),         scientific(table.at(r, "max_penetration")),
+          scientific(table.at(r, "error")),         human(table.at(r, "error_kind"))};
+      if (certified) {
+        const std::string checked = text_of(table.at(r, "verify_checked"));
+        row.push_back(checked.empty() || text_of(table.at(r, "formulation")) != "msms"
+                          ? "–"
+                          : text_of(table.at(r, "verify_above_tolerance")) + " / " + checked);
+      }
+      row.insert(row.end(), {human(table.at(r, "solve_time_s"), 3), remark.empty() ? "–" : remark});
+      out << join_row(row);
     }
   }
 
