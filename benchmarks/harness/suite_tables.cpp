@@ -790,7 +790,8 @@ void write_suite_readme(const fs::path& file, const SuiteTable& table,
     });
     bool certified = false;
     for (const std::size_t r : order) {
-      certified = certified || !text_of(table.at(r, "verify_checked")).empty();
+      certified =
+          certified || !std::holds_alternative<std::monostate>(table.at(r, "verify_checked"));
     }
     std::vector<std::string> columns{"scene",      "formulation",         "converged", "Newton",
                                      "bisections", "max penetration [m]", "error",     "kind"};
@@ -821,10 +822,11 @@ void write_suite_readme(const fs::path& file, const SuiteTable& table,
           human(table.at(r, "bisections")),         scientific(table.at(r, "max_penetration")),
           scientific(table.at(r, "error")),         human(table.at(r, "error_kind"))};
       if (certified) {
-        const std::string checked = text_of(table.at(r, "verify_checked"));
-        row.push_back(checked.empty() || text_of(table.at(r, "formulation")) != "msms"
+        const Cell& checked = table.at(r, "verify_checked");
+        row.push_back(std::holds_alternative<std::monostate>(checked) ||
+                              text_of(table.at(r, "formulation")) != "msms"
                           ? "–"
-                          : text_of(table.at(r, "verify_above_tolerance")) + " / " + checked);
+                          : human(table.at(r, "verify_above_tolerance")) + " / " + human(checked));
       }
       row.insert(row.end(), {human(table.at(r, "solve_time_s"), 3), remark.empty() ? "–" : remark});
       out << join_row(row);

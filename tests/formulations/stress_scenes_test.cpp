@@ -11,11 +11,14 @@
 //  - the generated files are what benchmarks/scenes/stress/generate.py writes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "beams/static_solver.hpp"
@@ -132,15 +135,93 @@ TEST(StressScenesTest, TangentRoundoffFloorIsTheLargestScaledRowSum) {
   EXPECT_EQ(internal::tangent_roundoff_floor(assembly, constrained, size), 0.0);
 }
 
-// ε = 10¹² N/m: the residual stalls near 10⁻⁴ N, above τ (2.24) ≈ 1.4·10⁻⁴ N on this
-// model... only the floor (2.25b) accepts it; the force is the closed form's.
+// The element round-off floor τ_ro of (2.24), as beams/static_solver.cpp computes it.
+double element_roundoff_floor(const Model& model) {
+  double stiffness = 0.0, shortest = 1e300;
+  Vec3 lo = model.nodes.front().reference_position, hi = lo;
+  for (const Node& node : model.nodes) {
+    lo = lo.cwiseMin(node.reference_position);
+    hi = hi.cwiseMax(node.reference_position);
+  }
+  for (const Beam& beam : model.beams) {
+    const SuperellipseSection& section = model.sections[beam.section].section;
+    const Material& material = model.materials[beam.material];
+    stiffness = std::max({stiffness, material.youngs_modulus * section.area(),
+                          material.shear_modulus() * section.shear_area()});
+  }
+  for (const Element& element : model.elements) {
+    shortest = std::min(shortest, (model.nodes[element.nodes[1]].reference_position -
+                                   model.nodes[element.nodes[0]].reference_position)
+                                      .norm());
+  }
+  const double size = std::max(1.0, (hi - lo).maxCoeff());
+  return 16.0 * std::numeric_limits<double>::epsilon() * stiffness * size / shortest;
+}
+
+// ε = 10¹² N/m: a sub-step ends on an iterate that (2.25) does not accept (its
+// increment is not small and its residual is not 10⁻³ τ), which only the floor
+// (2.25b) accepts; the force is the closed form's.
 TEST(StressScenesTest, PenaltyOneE12ConvergesAtTheRoundoffFloorWithTheClosedFormForce) {
   const Scene scene = read_scene(scene_path("stress/penalty/eps_1e12.toml"));
   const PressRun run = press(scene);
   ASSERT_TRUE(run.result.converged) << run.result.failure;
   const double expected = crossing_cantilevers_force(crossing_cantilevers(scene), 1e12);
   EXPECT_NEAR(run.force_on_a.norm(), expected, 2e-3 * expected);
-  EXPECT_GT(run.force_on_a.z(), 0.0);  // pushes A down: the force on A is −z? see below
+  EXPECT_LT(run.force_on_a.z(), -0.999 * run.force_on_a.norm());  // B pushes A down
+
+  // The accepted iterate of every sub-step; the reaction scale is ~F L ≈ 200 N m, so
+  // τ of (2.24) is τ_ro here.
+  const double tau = std::max(1e-6, element_roundoff_floor(scene.model));
+  const double size = 1.2;  // the scene's bounding box: A spans x ∈ [0, 1.2], B y ∈ [−0.98, 0.22]
+  int accepted_by_floor = 0;
+  for (std::size_t k = 0; k < run.iterations.size(); ++k) {
+    // The last record of a sub-step number is its converged attempt's last iterate
+    // (a failed attempt is followed by the retry's iteration 0 of the same number).
+    const bool last = k + 1 == run.iterations.size() ||
+                      run.iterations[k + 1].substep != run.iterations[k].substep;
+    if (!last) continue;
+    const NewtonRecord& r = run.iterations[k];
+    EXPECT_LE(r.l_error, 1e-5 * expected) << "sub-step " << r.substep;  // never above the cap
+    const bool strict = r.l_error <= tau &&
+                        (r.iteration == 0 || r.d_error <= 1e-10 * size || r.l_error <= 1e-3 * tau);
+    if (!strict) ++accepted_by_floor;
+  }
+  EXPECT_GE(accepted_by_floor, 1);
+}
+
+// The same press cut short (at most 3 Newton iterations, no bisection): the
+// iterates it stops on are far above the floor and are not accepted.
+TEST(StressScenesTest, PenaltyOneE12CutShortDoesNotConverge) {
+  std::string text = read_text(scene_path("stress/penalty/eps_1e12.toml"));
+  text = replace_all(text, "max_iterations = 20", "max_iterations = 3");
+  text = replace_all(text, "max_bisections = 3", "max_bisections = 0");
+  const PressRun run = press(parse_scene(text, "eps_1e12_cut_short.toml"));
+  EXPECT_FALSE(run.result.converged);
+  EXPECT_NE(run.result.failure.find("no convergence in 3 iterations"), std::string::npos)
+      << run.result.failure;
+  ASSERT_FALSE(run.iterations.empty());
+  EXPECT_GT(run.iterations.back().l_error, 1e-2);
+}
+
+// ε = 10¹⁴ N/m: the floor would exceed 10⁻⁵ of the forces, so (2.25b) does not
+// apply and the press fails instead of converging on a force the arithmetic cannot
+// resolve.
+TEST(StressScenesTest, PenaltyBeyondDoublePrecisionFails) {
+  std::string text = read_text(scene_path("stress/penalty/eps_1e12.toml"));
+  text = replace_all(text, "penalty = 1000000000000.0", "penalty = 1e14");
+  const PressRun run = press(parse_scene(text, "eps_1e14.toml"));
+  EXPECT_FALSE(run.result.converged);
+  EXPECT_NE(run.result.failure.find("no convergence"), std::string::npos) << run.result.failure;
+}
+
+// benchmarks/scenes/stress/generate.py --check: the committed scenes and suite are
+// what the script writes.
+TEST(StressScenesTest, GeneratedFilesAreCurrent) {
+  const std::string python = BEAMCONTACT_TEST_PYTHON;
+  if (python.empty()) GTEST_SKIP() << "no Python found at configure time";
+  const std::string command = python + " " + std::string(BEAMCONTACT_SOURCE_DIR) +
+                              "/benchmarks/scenes/stress/generate.py --check > /dev/null";
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
 }
 
 }  // namespace
