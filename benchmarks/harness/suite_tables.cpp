@@ -290,6 +290,34 @@ std::string run_remark(const json& record, const json* reference) {
   return text;
 }
 
+/// Converged sub-steps after the first one with an active contact that have none
+/// (`steps.csv`, `contacts.csv` of the run's record): a contact lost on the way, or
+/// one that opens as the scene intends. Blank when the files are missing or no
+/// sub-step ever had a contact.
+std::optional<double> substeps_without_contact(const fs::path& record_dir) {
+  const CsvTable steps = read_csv_file(record_dir / "steps.csv");
+  const CsvTable contacts = read_csv_file(record_dir / "contacts.csv");
+  const int step_column = steps.column("substep");
+  const int contact_column = contacts.column("substep");
+  if (step_column < 0 || contact_column < 0) return std::nullopt;
+  std::set<long long> with_contact;
+  for (std::size_t row = 0; row < contacts.rows.size(); ++row) {
+    if (const std::optional<double> s = contacts.number(row, contact_column)) {
+      with_contact.insert(static_cast<long long>(*s));
+    }
+  }
+  if (with_contact.empty()) return std::nullopt;
+  long long lost = 0;
+  for (std::size_t row = 0; row < steps.rows.size(); ++row) {
+    const std::optional<double> s = steps.number(row, step_column);
+    if (s && static_cast<long long>(*s) > *with_contact.begin() &&
+        !with_contact.contains(static_cast<long long>(*s))) {
+      ++lost;
+    }
+  }
+  return static_cast<double>(lost);
+}
+
 SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& records_dir) {
   // Dynamic columns: formulation settings swept, local statuses, timings.*, pairs_*.
   std::vector<std::string> setting_columns;
@@ -347,11 +375,11 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
   }
   for (const std::string& status : status_columns) columns.push_back("local." + status);
   for (const char* column :
-       {"max_penetration", "active_contacts_max", "active_contacts_mean", "contact_force_end",
-        "reference", "error", "error_kind", "force_error", "displacement_error", "reaction_error",
-        "penetration_difference", "analytic_force", "scene_reference_error",
-        "scene_reference_passed", "remark", "verify_checked", "verify_above_tolerance",
-        "verify_largest_disagreement"}) {
+       {"max_penetration", "active_contacts_max", "active_contacts_mean",
+        "substeps_without_contact", "contact_force_end", "reference", "error", "error_kind",
+        "force_error", "displacement_error", "reaction_error", "penetration_difference",
+        "analytic_force", "scene_reference_error", "scene_reference_passed", "remark",
+        "verify_checked", "verify_above_tolerance", "verify_largest_disagreement"}) {
     columns.push_back(column);
   }
   for (const std::string& key : pair_keys) columns.push_back(key);
@@ -416,6 +444,7 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     const json& contacts = object_at(record, "contacts");
     cell["active_contacts_max"] = integer_cell(number_at(contacts, "active_max"));
     cell["active_contacts_mean"] = number_cell(number_at(contacts, "active_mean"));
+    cell["substeps_without_contact"] = integer_cell(substeps_without_contact(records_dir / name));
     const std::optional<std::array<double, 3>> force = end_force(record);
     cell["contact_force_end"] = force ? Cell(norm(*force)) : Cell();
 
@@ -793,13 +822,16 @@ void write_suite_readme(const fs::path& file, const SuiteTable& table,
       certified =
           certified || !std::holds_alternative<std::monostate>(table.at(r, "verify_checked"));
     }
-    std::vector<std::string> columns{"scene",      "formulation",         "converged", "Newton",
-                                     "bisections", "max penetration [m]", "error",     "kind"};
+    std::vector<std::string> columns{"scene",        "formulation", "converged",
+                                     "Newton",       "bisections",  "max penetration [m]",
+                                     "contact lost", "error",       "kind"};
     if (certified) columns.push_back("certified gaps off / checked");
     columns.insert(columns.end(), {"solve [s]", "remark"});
     out << "\n## Formulations compared\n\n"
         << "Per scene, every formulation that ran it: converged, Newton iterations, bisections, "
-        << "max penetration [m], the headline error against the scene's reference (kind as in "
+        << "max penetration [m], contact lost (converged sub-steps after the first contact "
+        << "without any: a contact lost on the way, or one that opens as the scene intends; – "
+        << "never in contact), the headline error against the scene's reference (kind as in "
         << "the next table), "
         << (certified ? "with `verify` the certified MS-MS gaps that disagree beyond their "
                         "tolerance / the gaps certified (`summary.json` `verification`; "
@@ -816,11 +848,15 @@ void write_suite_readme(const fs::path& file, const SuiteTable& table,
       if (!sweep.empty()) formulation += " / " + sweep;
       const std::string status = text_of(table.at(r, "status"));
       const std::string remark = text_of(table.at(r, "remark"));
-      std::vector<std::string> row{
-          text_of(table.at(r, "scene_name")),       formulation,
-          status == "converged" ? "yes" : "**no**", human(table.at(r, "newton_iterations")),
-          human(table.at(r, "bisections")),         scientific(table.at(r, "max_penetration")),
-          scientific(table.at(r, "error")),         human(table.at(r, "error_kind"))};
+      std::vector<std::string> row{text_of(table.at(r, "scene_name")),
+                                   formulation,
+                                   status == "converged" ? "yes" : "**no**",
+                                   human(table.at(r, "newton_iterations")),
+                                   human(table.at(r, "bisections")),
+                                   scientific(table.at(r, "max_penetration")),
+                                   human(table.at(r, "substeps_without_contact")),
+                                   scientific(table.at(r, "error")),
+                                   human(table.at(r, "error_kind"))};
       if (certified) {
         const Cell& checked = table.at(r, "verify_checked");
         row.push_back(std::holds_alternative<std::monostate>(checked) ||
