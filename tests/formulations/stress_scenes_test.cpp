@@ -86,6 +86,11 @@ TEST(StressScenesTest, CrossingAngleSweepHasOneClosedFormForEveryAngle) {
       EXPECT_NE(std::string(error.what()).find("parallel"), std::string::npos) << error.what();
     }
   }
+  // With B's clamp on A's side at 90° the scene is the validation scene's geometry
+  // (L_B = 0.74), whose documented force is 281.9941 N (docs/scenes.md §2).
+  EXPECT_NEAR(crossing_cantilevers_force(
+                  crossing_cantilevers(read_scene(angle_file("same_side_circular", "90deg"))), 1e8),
+              281.9941, 1e-3);
   // The circular 90° value of docs/scenes.md, F = 1e-3 / (2 · 2.470774e-6 + 1e-8) N.
   EXPECT_NEAR(crossing_cantilevers_force(
                   crossing_cantilevers(read_scene(angle_file("circular", "90deg"))), 1e8),

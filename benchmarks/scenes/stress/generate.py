@@ -154,24 +154,30 @@ def write(path, text):
 
 def crossing_scene(*, name, description, what, theta_deg, a, b, n, length, free_end,
                    elements, gap, overlap, penalty, substeps, extra_header=(),
-                   solver=None, max_bisections=3, reference=True):
+                   solver=None, max_bisections=3, reference=True, same_side=None):
+    """same_side = (L_B, elements of B): B's clamp on A's clamp side, t_B = (cos θ, sin θ, 0)."""
     theta = math.radians(theta_deg)
+    sign = 1.0 if same_side else -1.0
     if theta_deg == 90.0:
         t_b = (0.0, 1.0, 0.0)
     elif theta_deg == 0.0:
-        t_b = (-1.0, 0.0, 0.0)
+        t_b = (sign, 0.0, 0.0)
     else:
-        t_b = (-math.cos(theta), math.sin(theta), 0.0)
+        t_b = (sign * math.cos(theta), math.sin(theta), 0.0)
+    length_b, elements_b = same_side if same_side else (length, elements)
     z_b = 2.0 * b + gap
     total = length + free_end
+    total_b = total * elements_b / elements
     crossing = (length, 0.0, z_b)
-    b_start = tuple(crossing[i] - length * t_b[i] for i in range(3))
-    b_end = tuple(b_start[i] + total * t_b[i] for i in range(3))
+    b_start = tuple(crossing[i] - length_b * t_b[i] for i in range(3))
+    b_end = tuple(b_start[i] + total_b * t_b[i] for i in range(3))
     a_start, a_end = (0.0, 0.0, 0.0), (total, 0.0, 0.0)
     c = compliance(length, a, b, n)
-    force = overlap / (2.0 * c + 1.0 / penalty)
+    c_b = compliance(length_b, a, b, n)
+    force = overlap / (c + c_b + 1.0 / penalty)
     h = total / elements
     crossing_node = round(2 * length / h)
+    crossing_node_b = round(2 * length_b / h)
     section = f"superellipse_{num(a)}x{num(b)}_n{num(n)}"
     area, inertia_1 = section_constants(a, b, n)
     lines = [
@@ -181,17 +187,30 @@ def crossing_scene(*, name, description, what, theta_deg, a, b, n, length, free_
         f"along x from (0, 0, 0) to ({num(total)}, 0, 0), clamped at its start; beam B",
         f"horizontal along t_B = {vec(t_b)} (the beams' axes at {theta_deg:g}° in plan),",
         f"clamped at its start {vec(b_start)}, which is driven;",
-        f"{elements} quadratic elements of {num(h)} m on each. The axes cross (in plan) at",
-        f"L = {num(length)} m from both clamps, the middle (ζ = 0) of an element of each",
-        f"(monitors A.{crossing_node}, B.{crossing_node}); the free ends ({num(free_end)} m) carry no load.",
+        f"{elements} and {elements_b} quadratic elements of {num(h)} m. The axes cross (in plan) at",
+        f"L_A = {num(length)} m and L_B = {num(length_b)} m from the clamps, the middle (ζ = 0) of an",
+        f"element of each (monitors A.{crossing_node}, B.{crossing_node_b}); the free ends carry no load.",
         f"Section a = {num(a)} (horizontal), b = {num(b)} (vertical), n = {num(n)}:",
         f"A = {area:.6e} m², I₁ = {inertia_1:.6e} m⁴; steel E = 2e11, ν = 0.3, k = 0.9.",
         f"Initial gap g₀ = {num(gap)} m; B's clamp is moved by (0, 0, −{num(gap + overlap)}),",
         f"an overlap without contact δ₀ = {num(overlap)} m at the crossing.",
     ]
-    if theta_deg > 0.0 and reference:
+    if same_side and 0.0 < theta_deg < 90.0:
         lines += [
-            f"Closed form (7.4), any θ > 0: c_A = c_B = L³/(3 E I₁) + L/(k G A) = {c:.6e} m/N,",
+            "B's clamp is on the same side as A's (the validation scene's B turned about the",
+            "crossing): the slopes of the two deflected axes at the crossing add up, so for",
+            "small θ the closest point leaves the crossing (docs/formulation.md (7.4), \"Any",
+            "angle\") and (7.4) is no reference; the suite compares none.",
+        ]
+    elif same_side and theta_deg == 0.0:
+        lines += [
+            "Parallel, both pointing +x from their clamps: the axes coincide in plan from B's",
+            "clamp on; no crossing point, no closed form.",
+        ]
+    elif theta_deg > 0.0 and reference:
+        lines += [
+            f"Closed form (7.4), any θ > 0: c = L³/(3 E I₁) + L/(k G A), c_A = {c:.6e},",
+            f"c_B = {c_b:.6e} m/N,",
             f"F = δ₀/(c_A + c_B + 1/ε) = {force:.6g} N with ε = {penalty:g} N/m",
             f"(beam stiffness k = 3 E I₁/L³ = {3.0 * E * inertia_1 / length**3:.4g} N/m, ε/k = "
             f"{penalty * length**3 / (3.0 * E * inertia_1):.3g}).",
@@ -207,10 +226,10 @@ def crossing_scene(*, name, description, what, theta_deg, a, b, n, length, free_
     text += f'[scene]\nname = "{name}"\ndescription = "{description}"\n\n'
     text += MATERIAL + "\n" + section_block(section, a, b, n) + "\n"
     text += beam_block("A", a_start, a_end, elements, "quadratic", section) + "\n"
-    text += beam_block("B", b_start, b_end, elements, "quadratic", section) + "\n"
+    text += beam_block("B", b_start, b_end, elements_b, "quadratic", section) + "\n"
     text += support_block("A.start") + "\n" + support_block("B.start", driven=True) + "\n"
     text += f'[[monitor]]\nname = "A_crossing"\nnode = "A.{crossing_node}"\n\n'
-    text += f'[[monitor]]\nname = "B_crossing"\nnode = "B.{crossing_node}"\n\n'
+    text += f'[[monitor]]\nname = "B_crossing"\nnode = "B.{crossing_node_b}"\n\n'
     if solver:
         text += "[solver]\n" + "".join(f"{k} = {v}\n" for k, v in solver.items()) + "\n"
     text += f"""[[step]]
@@ -227,7 +246,7 @@ max_bisections = {max_bisections}
 [contact]
 formulation = "msms"
 penalty = {num(penalty)}
-penalty_rule = "1/eps = {1.0 / penalty:.3g} m/N against the beams' compliance c_A + c_B = {2.0 * c:.3g} m/N"
+penalty_rule = "1/eps = {1.0 / penalty:.3g} m/N against the beams' compliance c_A + c_B = {c + c_b:.3g} m/N"
 
 [output]
 vtk = false
@@ -254,6 +273,18 @@ def crossing_angle_scenes():
             path = STRESS / "crossing_angle" / f"{shape}_{angle_tag(theta)}.toml"
             write(path, text)
             scenes.append((path, theta > 0.0))
+            # The validation scene's geometry (L_B = 0.74, 24 elements) turned about the
+            # crossing, B's clamp on A's side: a reference only at 90°.
+            name = f"crossing_angle_same_side_{shape}_{angle_tag(theta)}"
+            text, _ = crossing_scene(
+                name=name,
+                description=f"Crossing cantilevers, {shape} section, axes at {theta:g} degrees, clamps on the same side, overlap 1 mm",
+                what="crossing-angle sweep, clamps on the same side", theta_deg=theta, a=a, b=b,
+                n=2.0, length=0.98, free_end=0.22, elements=30, gap=0.002, overlap=1e-3,
+                penalty=1e8, substeps=4, solver=BOUNDED, same_side=(0.74, 24))
+            path = STRESS / "crossing_angle" / f"same_side_{shape}_{angle_tag(theta)}.toml"
+            write(path, text)
+            scenes.append((path, theta == 90.0))
     return scenes
 
 
