@@ -958,9 +958,12 @@ TEST(BenchCommandTest, TablesAndFiguresAreWrittenWithoutNaN) {
       EXPECT_FALSE(row.at("active_contacts_max").empty());
       EXPECT_FALSE(row.at("local.converged").empty());
       EXPECT_FALSE(row.at("analytic_force").empty());
+      EXPECT_EQ(row.at("substeps_without_contact"), "0");  // made once, never lost
+      EXPECT_TRUE(row.at("verify_checked").empty());       // no verify: blank
     }
     if (row.at("run") == "tiny.rod__none__refine-1") {
       EXPECT_TRUE(row.at("max_penetration").empty());  // no contact: blank, not 0 or NaN
+      EXPECT_TRUE(row.at("substeps_without_contact").empty());
       EXPECT_EQ(row.at("scene_reference_passed"), "1");
     }
   }
