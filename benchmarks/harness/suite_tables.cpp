@@ -244,8 +244,10 @@ const Cell& SuiteTable::at(std::size_t row, std::string_view column) const {
 /// Why a run's result says little, from its own counters: it did not converge (and
 /// why), or it converged without ever finding the contact its reference run found
 /// (how its local problems ended, and the equivalent radius it used for a section
-/// that is not a circle). Empty when neither applies.
-std::string run_remark(const json& record, const json* reference) {
+/// that is not a circle), or, without a reference, the contact the closed form predicts
+/// or another formulation found on the same scene (`peer_contacts`: the most active
+/// contacts of any run of the scene). Empty when none applies.
+std::string run_remark(const json& record, const json* reference, double peer_contacts) {
   const json& summary = object_at(record, "summary");
   if (text_at(record, "status") != "converged") {
     std::string failure = text_at(record, "failure");
@@ -261,6 +263,10 @@ std::string run_remark(const json& record, const json* reference) {
     text << "no contact found (the closed form has F = " << std::setprecision(4) << *analytic
          << " N)";
     return text.str();
+  }
+  if (reference == nullptr && active && *active <= 0.0 && peer_contacts > 0.0) {
+    return "no contact found (another formulation has up to " +
+           std::to_string(static_cast<long long>(peer_contacts)) + " on this scene)";
   }
   if (reference == nullptr) return "";
   const std::optional<double> reference_active =
@@ -397,6 +403,14 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     return found->second;
   };
 
+  // The most active contacts of any run of each scene (for the remark).
+  std::map<std::string, double> peer_contacts;
+  for (const json& record : records) {
+    const std::optional<double> active = number_at(object_at(record, "contacts"), "active_max");
+    double& most = peer_contacts[text_at(record, "scene")];
+    if (active) most = std::max(most, *active);
+  }
+
   for (const json& record : records) {
     std::map<std::string, Cell> cell;
     const json& summary = object_at(record, "summary");
@@ -531,7 +545,8 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     {
       const auto found = by_name.find(text_at(compared, "run"));
       cell["remark"] = text_cell(
-          run_remark(record, kind == "run" && found != by_name.end() ? found->second : nullptr));
+          run_remark(record, kind == "run" && found != by_name.end() ? found->second : nullptr,
+                     peer_contacts[text_at(record, "scene")]));
     }
 
     {
