@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <map>
 #include <optional>
 #include <set>
@@ -243,8 +244,10 @@ const Cell& SuiteTable::at(std::size_t row, std::string_view column) const {
 /// Why a run's result says little, from its own counters: it did not converge (and
 /// why), or it converged without ever finding the contact its reference run found
 /// (how its local problems ended, and the equivalent radius it used for a section
-/// that is not a circle). Empty when neither applies.
-std::string run_remark(const json& record, const json* reference) {
+/// that is not a circle), or, without a reference, the contact the closed form predicts
+/// or another formulation found on the same scene (`peer_contacts`: the most active
+/// contacts of any run of the scene). Empty when none applies.
+std::string run_remark(const json& record, const json* reference, double peer_contacts) {
   const json& summary = object_at(record, "summary");
   if (text_at(record, "status") != "converged") {
     std::string failure = text_at(record, "failure");
@@ -252,8 +255,20 @@ std::string run_remark(const json& record, const json* reference) {
     if (failure.size() > 160) failure = failure.substr(0, 157) + "...";
     return "did not converge" + (failure.empty() ? std::string() : ": " + failure);
   }
-  if (reference == nullptr || text_at(record, "formulation") == "none") return "";
+  if (text_at(record, "formulation") == "none") return "";
   const std::optional<double> active = number_at(object_at(record, "contacts"), "active_max");
+  const std::optional<double> analytic = number_at(record, "analytic_force");
+  if (reference == nullptr && analytic && *analytic > 0.0 && active && *active <= 0.0) {
+    std::ostringstream text;
+    text << "no contact found (the closed form has F = " << std::setprecision(4) << *analytic
+         << " N)";
+    return text.str();
+  }
+  if (reference == nullptr && active && *active <= 0.0 && peer_contacts > 0.0) {
+    return "no contact found (another formulation has up to " +
+           std::to_string(static_cast<long long>(peer_contacts)) + " on this scene)";
+  }
+  if (reference == nullptr) return "";
   const std::optional<double> reference_active =
       number_at(object_at(*reference, "contacts"), "active_max");
   if (!active || *active > 0.0 || !reference_active || *reference_active <= 0.0) return "";
@@ -279,6 +294,34 @@ std::string run_remark(const json& record, const json* reference) {
   const std::string radius = text_at(object_at(summary, "contact_settings"), "equivalent_radius");
   if (!radius.empty()) text += "; circular-section method with equivalent_radius = " + radius;
   return text;
+}
+
+/// Converged sub-steps after the first one with an active contact that have none
+/// (`steps.csv`, `contacts.csv` of the run's record): a contact lost on the way, or
+/// one that opens as the scene intends. Blank when the files are missing or no
+/// sub-step ever had a contact.
+std::optional<double> substeps_without_contact(const fs::path& record_dir) {
+  const CsvTable steps = read_csv_file(record_dir / "steps.csv");
+  const CsvTable contacts = read_csv_file(record_dir / "contacts.csv");
+  const int step_column = steps.column("substep");
+  const int contact_column = contacts.column("substep");
+  if (step_column < 0 || contact_column < 0) return std::nullopt;
+  std::set<long long> with_contact;
+  for (std::size_t row = 0; row < contacts.rows.size(); ++row) {
+    if (const std::optional<double> s = contacts.number(row, contact_column)) {
+      with_contact.insert(static_cast<long long>(*s));
+    }
+  }
+  if (with_contact.empty()) return std::nullopt;
+  long long lost = 0;
+  for (std::size_t row = 0; row < steps.rows.size(); ++row) {
+    const std::optional<double> s = steps.number(row, step_column);
+    if (s && static_cast<long long>(*s) > *with_contact.begin() &&
+        !with_contact.contains(static_cast<long long>(*s))) {
+      ++lost;
+    }
+  }
+  return static_cast<double>(lost);
 }
 
 SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& records_dir) {
@@ -337,11 +380,27 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     columns.push_back(column);
   }
   for (const std::string& status : status_columns) columns.push_back("local." + status);
-  for (const char* column :
-       {"global_searches", "global_recoveries", "max_penetration", "active_contacts_max",
-        "active_contacts_mean", "contact_force_end", "reference", "error", "error_kind",
-        "force_error", "displacement_error", "reaction_error", "penetration_difference",
-        "analytic_force", "scene_reference_error", "scene_reference_passed", "remark"}) {
+  for (const char* column : {"global_searches",
+                             "global_recoveries",
+                             "max_penetration",
+                             "active_contacts_max",
+                             "active_contacts_mean",
+                             "substeps_without_contact",
+                             "contact_force_end",
+                             "reference",
+                             "error",
+                             "error_kind",
+                             "force_error",
+                             "displacement_error",
+                             "reaction_error",
+                             "penetration_difference",
+                             "analytic_force",
+                             "scene_reference_error",
+                             "scene_reference_passed",
+                             "remark",
+                             "verify_checked",
+                             "verify_above_tolerance",
+                             "verify_largest_disagreement"}) {
     columns.push_back(column);
   }
   for (const std::string& key : pair_keys) columns.push_back(key);
@@ -358,6 +417,14 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     }
     return found->second;
   };
+
+  // The most active contacts of any run of each scene (for the remark).
+  std::map<std::string, double> peer_contacts;
+  for (const json& record : records) {
+    const std::optional<double> active = number_at(object_at(record, "contacts"), "active_max");
+    double& most = peer_contacts[text_at(record, "scene")];
+    if (active) most = std::max(most, *active);
+  }
 
   for (const json& record : records) {
     std::map<std::string, Cell> cell;
@@ -409,6 +476,7 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     const json& contacts = object_at(record, "contacts");
     cell["active_contacts_max"] = integer_cell(number_at(contacts, "active_max"));
     cell["active_contacts_mean"] = number_cell(number_at(contacts, "active_mean"));
+    cell["substeps_without_contact"] = integer_cell(substeps_without_contact(records_dir / name));
     const std::optional<std::array<double, 3>> force = end_force(record);
     cell["contact_force_end"] = force ? Cell(norm(*force)) : Cell();
 
@@ -495,7 +563,16 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     {
       const auto found = by_name.find(text_at(compared, "run"));
       cell["remark"] = text_cell(
-          run_remark(record, kind == "run" && found != by_name.end() ? found->second : nullptr));
+          run_remark(record, kind == "run" && found != by_name.end() ? found->second : nullptr,
+                     peer_contacts[text_at(record, "scene")]));
+    }
+
+    {
+      const json& verification = object_at(summary, "verification");
+      cell["verify_checked"] = integer_cell(number_at(verification, "checked"));
+      cell["verify_above_tolerance"] = integer_cell(number_at(verification, "above_tolerance"));
+      cell["verify_largest_disagreement"] =
+          number_cell(number_at(verification, "largest_disagreement"));
     }
 
     for (const std::string& key : pair_keys) cell[key] = number_cell(number_at(summary, key));
@@ -773,26 +850,55 @@ void write_suite_readme(const fs::path& file, const SuiteTable& table,
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return text_of(table.at(a, "scene_name")) < text_of(table.at(b, "scene_name"));
     });
+    bool certified = false;
+    for (const std::size_t r : order) {
+      certified =
+          certified || !std::holds_alternative<std::monostate>(table.at(r, "verify_checked"));
+    }
+    std::vector<std::string> columns{"scene",        "formulation", "converged",
+                                     "Newton",       "bisections",  "max penetration [m]",
+                                     "contact lost", "error",       "kind"};
+    if (certified) columns.push_back("certified gaps off / checked");
+    columns.insert(columns.end(), {"solve [s]", "remark"});
     out << "\n## Formulations compared\n\n"
         << "Per scene, every formulation that ran it: converged, Newton iterations, bisections, "
-        << "max penetration [m], the headline error against the scene's reference (kind as in "
-        << "the next table), solve time [s], and a remark where the result says little: the run "
+        << "max penetration [m], contact lost (converged sub-steps after the first contact "
+        << "without any: a contact lost on the way, or one that opens as the scene intends; – "
+        << "never in contact), the headline error against the scene's reference (kind as in "
+        << "the next table), "
+        << (certified ? "with `verify` the certified MS-MS gaps that disagree beyond their "
+                        "tolerance / the gaps certified (`summary.json` `verification`; "
+                        "– for other formulations), "
+                      : "")
+        << "solve time [s], and a remark where the result says little: the run "
         << "did not converge (its reason), or it converged without finding the contact its "
-        << "reference found (how its local problems ended, from its status counters).\n\n"
-        << header_row({"scene", "formulation", "converged", "Newton", "bisections",
-                       "max penetration [m]", "error", "kind", "solve [s]", "remark"});
+        << "reference found (how its local problems ended, from its status counters) or the "
+        << "closed form predicts.\n\n"
+        << header_row(columns);
     for (const std::size_t r : order) {
       std::string formulation = text_of(table.at(r, "formulation"));
       const std::string sweep = sweep_text(records[r]);
       if (!sweep.empty()) formulation += " / " + sweep;
       const std::string status = text_of(table.at(r, "status"));
       const std::string remark = text_of(table.at(r, "remark"));
-      out << join_row({text_of(table.at(r, "scene_name")), formulation,
-                       status == "converged" ? "yes" : "**no**",
-                       human(table.at(r, "newton_iterations")), human(table.at(r, "bisections")),
-                       scientific(table.at(r, "max_penetration")), scientific(table.at(r, "error")),
-                       human(table.at(r, "error_kind")), human(table.at(r, "solve_time_s"), 3),
-                       remark.empty() ? "–" : remark});
+      std::vector<std::string> row{text_of(table.at(r, "scene_name")),
+                                   formulation,
+                                   status == "converged" ? "yes" : "**no**",
+                                   human(table.at(r, "newton_iterations")),
+                                   human(table.at(r, "bisections")),
+                                   scientific(table.at(r, "max_penetration")),
+                                   human(table.at(r, "substeps_without_contact")),
+                                   scientific(table.at(r, "error")),
+                                   human(table.at(r, "error_kind"))};
+      if (certified) {
+        const Cell& checked = table.at(r, "verify_checked");
+        row.push_back(std::holds_alternative<std::monostate>(checked) ||
+                              text_of(table.at(r, "formulation")) != "msms"
+                          ? "–"
+                          : human(table.at(r, "verify_above_tolerance")) + " / " + human(checked));
+      }
+      row.insert(row.end(), {human(table.at(r, "solve_time_s"), 3), remark.empty() ? "–" : remark});
+      out << join_row(row);
     }
   }
 
