@@ -20,6 +20,7 @@
 
 #include <Eigen/Dense>
 
+#include "beams/linear_solver.hpp"
 #include "beams/rotation.hpp"
 #include "beams/superellipse_section.hpp"
 
@@ -115,6 +116,8 @@ struct SolverSettings {
   double increment_tolerance = 1e-10;  ///< D-error bound [m or rad]
   int max_iterations = 25;
   int easy_iterations = 4;  ///< a sub-step converged in ≤ this many lets the next grow ×2
+  /// Ordering and factorization of the reduced tangent (beams/linear_solver.hpp).
+  LinearSolverSettings linear;
 };
 
 struct Monitor {

@@ -205,6 +205,7 @@ class Solver {
         contact_(contact),
         observer_(observer),
         assembly_(model.dof_count()),
+        linear_solver_(model.solver.linear),
         size_(model_size(model)),
         roundoff_(roundoff_force(model, size_)) {}
 
@@ -347,7 +348,7 @@ class Solver {
         outcome.failure = "non-finite tangent";
         return outcome;
       }
-      Eigen::VectorXd delta;
+      Eigen::VectorXd& delta = delta_;
       if (!solve_increment(constraints, delta)) {
         outcome.failure = "singular tangent";
         return outcome;
@@ -430,61 +431,20 @@ class Solver {
 
   bool solve_increment(const StepConstraints& constraints, Eigen::VectorXd& delta) {
     const auto start = Clock::now();
-    fill_reduced_matrix(constraints);
-    Eigen::VectorXd rhs(constraints.free_count);
+    // The reduced tangent's lower triangle, scattered into the pattern kept since
+    // the last change of the assembled entries or of the constraints.
+    reduced_.assemble(assembly_.triplets(), constraints.free_index, constraints.free_count,
+                      constraints.id);
+    rhs_.resize(constraints.free_count);
     for (int dof = 0; dof < model_.dof_count(); ++dof) {
       const int r = constraints.free_index[dof];
-      if (r >= 0) rhs[r] = -assembly_.residual()[dof];
+      if (r >= 0) rhs_[r] = -assembly_.residual()[dof];
     }
-    const bool ok = linear_solver_.factorize(reduced_) && linear_solver_.solve(rhs, delta);
+    const bool ok = linear_solver_.factorize(reduced_.matrix(), reduced_.pattern_version()) &&
+                    linear_solver_.solve(rhs_, delta);
     result_.linear_solve_time_s += seconds_since(start);
+    result_.linear_solver = linear_solver_.statistics();
     return ok;
-  }
-
-  // The reduced (free-DOF) tangent. While the assembled entries come in the same
-  // sequence of (row, column) as last time and the constraints are the same, the
-  // values are scattered into the stored pattern through a cached slot map;
-  // otherwise the matrix is rebuilt from triplets and the map recomputed.
-  void fill_reduced_matrix(const StepConstraints& constraints) {
-    const auto& triplets = assembly_.triplets();
-    bool same = constraints.id == pattern_constraints_ && triplets.size() == pattern_rows_.size();
-    for (std::size_t k = 0; same && k < triplets.size(); ++k) {
-      same = triplets[k].row() == pattern_rows_[k] && triplets[k].col() == pattern_cols_[k];
-    }
-    if (same) {
-      double* values = reduced_.valuePtr();
-      std::fill(values, values + reduced_.nonZeros(), 0.0);
-      for (std::size_t k = 0; k < triplets.size(); ++k) {
-        if (pattern_slots_[k] >= 0) values[pattern_slots_[k]] += triplets[k].value();
-      }
-      return;
-    }
-    reduced_triplets_.clear();
-    reduced_triplets_.reserve(triplets.size());
-    pattern_rows_.resize(triplets.size());
-    pattern_cols_.resize(triplets.size());
-    for (std::size_t k = 0; k < triplets.size(); ++k) {
-      const auto& t = triplets[k];
-      pattern_rows_[k] = t.row();
-      pattern_cols_[k] = t.col();
-      const int row = constraints.free_index[t.row()];
-      const int col = constraints.free_index[t.col()];
-      if (row >= 0 && col >= 0) reduced_triplets_.emplace_back(row, col, t.value());
-    }
-    reduced_.resize(constraints.free_count, constraints.free_count);
-    reduced_.setFromTriplets(reduced_triplets_.begin(), reduced_triplets_.end());
-    reduced_.makeCompressed();
-    pattern_slots_.assign(triplets.size(), -1);
-    for (std::size_t k = 0; k < triplets.size(); ++k) {
-      const int row = constraints.free_index[triplets[k].row()];
-      const int col = constraints.free_index[triplets[k].col()];
-      if (row < 0 || col < 0) continue;
-      const int* begin = reduced_.innerIndexPtr() + reduced_.outerIndexPtr()[col];
-      const int* end = reduced_.innerIndexPtr() + reduced_.outerIndexPtr()[col + 1];
-      pattern_slots_[k] =
-          static_cast<int>(std::lower_bound(begin, end, row) - reduced_.innerIndexPtr());
-    }
-    pattern_constraints_ = constraints.id;
   }
 
   void finish_substep(const StepConstraints& constraints, double time, int iterations,
@@ -525,10 +485,8 @@ class Solver {
   const SolveObserver& observer_;
   SystemAssembly assembly_;
   SymmetricLinearSolver linear_solver_;
-  std::vector<Eigen::Triplet<double>> reduced_triplets_;
-  Eigen::SparseMatrix<double> reduced_;
-  std::vector<int> pattern_rows_, pattern_cols_, pattern_slots_;
-  int pattern_constraints_ = 0;
+  ReducedTangent reduced_;
+  Eigen::VectorXd rhs_, delta_;  ///< kept between iterations (no allocation per solve)
   int constraint_sets_ = 0;
   double paper_first_l_sum_ = 0.0;  ///< Σ first-iteration L-errors of converged sub-steps
   int paper_first_l_count_ = 0;

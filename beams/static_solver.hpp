@@ -63,6 +63,7 @@ struct SolveResult {
   double linear_solve_time_s = 0.0;
   double assembly_time_s = 0.0;
   double contact_time_s = 0.0;
+  LinearSolverStatistics linear_solver;  ///< factorizations, analyses, fallbacks, last ordering
 };
 
 /// Callbacks of a solve; all optional.

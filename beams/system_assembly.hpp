@@ -4,6 +4,7 @@
 // Sign convention: residual = internal forces + contact forces − external loads.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -40,6 +41,42 @@ class SystemAssembly {
   Eigen::VectorXd residual_;
   std::vector<Eigen::Triplet<double>> triplets_;
   bool with_tangent_ = true;
+};
+
+/// The tangent reduced to the free DOFs, in compressed column storage, kept
+/// between Newton iterations. While the assembled entries come in the same
+/// sequence of (row, column) as last time and the free DOFs are the same, the
+/// values are scattered into the stored pattern through a slot per entry: no
+/// allocation, no sort, no copy. Otherwise the pattern (sorted, duplicates
+/// summed, the same matrix as Eigen's setFromTriplets gives) and the slot map are
+/// rebuilt and pattern_version() changes. With `lower_only` the strict upper
+/// triangle is left out (the linear solver reads the lower triangle only).
+class ReducedTangent {
+ public:
+  explicit ReducedTangent(bool lower_only = true) : lower_only_(lower_only) {}
+
+  /// free_index: global DOF → reduced index, −1 if constrained; free_count: the
+  /// number of free DOFs; free_set_id: changes whenever free_index does (any id
+  /// not used before; 0 forces a comparison-free rebuild). Returns true if the
+  /// pattern was rebuilt.
+  bool assemble(const std::vector<Eigen::Triplet<double>>& triplets,
+                std::span<const int> free_index, int free_count, int free_set_id);
+
+  const Eigen::SparseMatrix<double>& matrix() const { return matrix_; }
+  /// Changes with every rebuild of the pattern (starts at 1 after the first).
+  std::uint64_t pattern_version() const { return version_; }
+  bool lower_only() const { return lower_only_; }
+
+ private:
+  void rebuild(const std::vector<Eigen::Triplet<double>>& triplets,
+               std::span<const int> free_index, int free_count);
+
+  bool lower_only_;
+  Eigen::SparseMatrix<double> matrix_;
+  std::vector<int> rows_, cols_;  // the (row, column) sequence the slots belong to
+  std::vector<int> slots_;        // per assembled entry: index into the values, −1: dropped
+  int free_set_id_ = 0;
+  std::uint64_t version_ = 0;
 };
 
 }  // namespace bc

@@ -10,7 +10,7 @@ find_package(GTest REQUIRED CONFIG)
 include(GoogleTest)
 
 # Test files that run the built programs or whole scenes.
-set(BEAMCONTACT_INTEGRATION_TESTS cli_test bench_test validation_test schema_test paraview_output_test
+set(BEAMCONTACT_INTEGRATION_TESTS cli_test bench_test validation_test schema_test paraview_output_test scale_weave_test
     paper_regression_test characterization_test verify_test)
 
 # Oracles and helpers shared by the tests (tests/support/): not part of the program.

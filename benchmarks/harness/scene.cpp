@@ -176,7 +176,8 @@ void SceneBuilder::read_solver(const TableReader& root) {
   const TableReader reader(
       file, *table, "solver",
       {"convergence", "paper_tolerance", "residual_tolerance", "relative_tolerance",
-       "increment_tolerance", "max_iterations", "easy_iterations"});
+       "increment_tolerance", "max_iterations", "easy_iterations", "ordering",
+       "supernodal_above"});
   SolverSettings& solver = scene.model.solver;
   if (const std::optional<std::string> test = reader.string("convergence")) {
     if (*test == "strict") {
@@ -205,6 +206,16 @@ void SceneBuilder::read_solver(const TableReader& root) {
   solver.max_iterations = reader.bounded_integer("max_iterations", solver.max_iterations, 1, 10000);
   solver.easy_iterations =
       reader.bounded_integer("easy_iterations", solver.easy_iterations, 0, 10000);
+  if (const std::optional<std::string> ordering = reader.string("ordering")) {
+    const std::optional<LinearOrdering> chosen = linear_ordering_from_name(*ordering);
+    if (!chosen) {
+      reader.fail("ordering", "expected \"auto\", \"amd\", \"metis\" or \"nesdis\", found \"" +
+                                  *ordering + "\"");
+    }
+    solver.linear.ordering = *chosen;
+  }
+  solver.linear.supernodal_above = reader.bounded_integer(
+      "supernodal_above", solver.linear.supernodal_above, 0, SceneLimits::kCeiling);
 }
 
 void SceneBuilder::read_materials(const TableReader& root) {

@@ -12,6 +12,11 @@ and writes into OUT, each PNG under a temporary name first:
   penetration.png         the deepest penetration of every converged sub-step over time
   cost_per_iteration.png  solve time per Newton iteration against the mean number of
                           active contacts (log-log) with the fitted slope
+  scale.png               runs of the N x N weave scenes (scene name weave_N, the scale
+                          suite): time per Newton iteration, broad-phase and linear-solve
+                          time per iteration, peak memory and wall time against the N^2
+                          crossings (log-log), slopes fitted over N = 8..64, against the
+                          targets (slope <= 1.1, N = 64 under 60 s)
   picture_<scene>.png     the deformed beams at the snapshot times with the contact
                           points, from the surface points of the VTU tessellation
   monitors_<scene>.png    displacement and reaction force of the monitored nodes
@@ -249,6 +254,118 @@ def cost_per_iteration(out, rows, figures):
          "assembly and the linear solve, so it grows with the mesh as well.", figures)
 
 
+SCALE_FIT_FROM = 8  # the scale slopes are fitted over N >= 8 (N = 4 is dominated by overheads)
+SCALE_SLOPE_TARGET = 1.1  # time per Newton iteration against N^2
+SCALE_TIME_TARGET_S = 60.0  # wall time of N = 64
+
+
+def weave_size(row):
+    name = row.get("scene_name") or ""
+    head, _, tail = name.rpartition("_")
+    return int(tail) if head == "weave" and tail.isdigit() else None
+
+
+def fitted_slope(points):
+    """Least-squares slope of log y on log x over the points with N >= SCALE_FIT_FROM."""
+    chosen = [(x, y) for n, x, y in points if n >= SCALE_FIT_FROM and x > 0 and y and y > 0]
+    if len({x for x, _ in chosen}) < 2:
+        return None
+    slope, _ = np.polyfit(np.log10([x for x, _ in chosen]), np.log10([y for _, y in chosen]), 1)
+    return float(slope)
+
+
+def scale(out, rows, figures):
+    """Cost of the N x N weave runs against the N^2 crossings, with fitted slopes."""
+    runs = [(weave_size(row), row) for row in rows if row.get("role") != "reference"]
+    runs = [(n, row) for n, row in runs if n is not None]
+    if len({n for n, _ in runs}) < 2:
+        return
+    quantities = [
+        ("time_per_newton_iteration_s", 1e3, "solve time per Newton iteration [ms]", "per iteration"),
+        ("broad_phase_time_s", 1e3, "broad phase per Newton iteration [ms]", "broad phase"),
+        ("linear_solve_time_s", 1e3, "linear solve per Newton iteration [ms]", "linear solve"),
+        ("peak_rss_mb", 1.0, "peak resident memory [MB]", "peak memory"),
+        ("wall_time_s", 1.0, "wall time of the run [s]", "wall time"),
+    ]
+    per_iteration = {"broad_phase_time_s", "linear_solve_time_s"}
+    series = {}
+    for n, row in runs:
+        series.setdefault(label(row), []).append((n, row))
+    fig, axes = grid(len(quantities))
+    notes = []
+    slopes_per_iteration = []
+    for ax, (key, factor, ylabel, short) in zip(axes, quantities):
+        xs_all, ys_all = [], []
+        texts = []
+        for i, (name, members) in enumerate(sorted(series.items())):
+            points = []
+            for n, row in sorted(members, key=lambda m: m[0]):
+                value = number(row.get(key))
+                iterations = number(row.get("newton_iterations"))
+                if value is None:
+                    continue
+                if key in per_iteration:
+                    if not iterations:
+                        continue
+                    value /= iterations
+                points.append((n, float(n * n), factor * value, row.get("converged") == "1"))
+            if not points:
+                continue
+            colour = plt.rcParams["axes.prop_cycle"].by_key()["color"][i % 10]
+            xs = [p[1] for p in points]
+            ys = [p[2] for p in points]
+            ax.plot(xs, ys, "-", color=colour, linewidth=0.8)
+            ax.scatter([p[1] for p in points if p[3]], [p[2] for p in points if p[3]],
+                       color=colour, marker=MARKERS[i % len(MARKERS)], label=name)
+            failed = [p for p in points if not p[3]]
+            if failed:
+                ax.scatter([p[1] for p in failed], [p[2] for p in failed], facecolors="none",
+                           edgecolors=colour, marker=MARKERS[i % len(MARKERS)],
+                           label=f"{name}: not converged")
+            slope = fitted_slope([(p[0], p[1], p[2]) for p in points])
+            if slope is not None:
+                texts.append(f"{name} {slope:.2f}")
+                if key == "time_per_newton_iteration_s":
+                    slopes_per_iteration.append((name, slope))
+            xs_all += xs
+            ys_all += ys
+        if not xs_all:
+            ax.set_visible(False)
+            continue
+        if texts:
+            notes.append(f"{short}: " + ", ".join(texts))
+        plain_log_axes(ax, xs_all, ys_all)
+        ax.set_xlabel("crossings N²")
+        ax.set_ylabel(ylabel)
+        ax.set_title("slope " + ", ".join(t.rpartition(" ")[2] for t in texts) if texts else "",
+                     fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        if key == "time_per_newton_iteration_s":
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    verdicts = []
+    for name, slope in slopes_per_iteration:
+        verdicts.append(f"{name}: slope {slope:.2f} "
+                        f"({'meets' if slope <= SCALE_SLOPE_TARGET else 'misses'} the target "
+                        f"≤ {SCALE_SLOPE_TARGET})")
+    for name, members in sorted(series.items()):
+        largest = max(members, key=lambda m: m[0])
+        wall = number(largest[1].get("wall_time_s"))
+        if largest[0] == 64 and wall is not None:
+            converged = largest[1].get("converged") == "1"
+            verdicts.append(f"{name}: N = 64 in {wall:.1f} s "
+                            f"({'meets' if converged and wall < SCALE_TIME_TARGET_S else 'misses'} "
+                            f"the target < {SCALE_TIME_TARGET_S:.0f} s"
+                            f"{'' if converged else ', not converged'})")
+    save(fig, out, "scale.png", "Cost against the number of crossings (N × N weave)",
+         "Runs of the N × N plain-weave scenes against the N² crossings (log-log; open markers: "
+         "runs that did not converge): solve time per Newton iteration, broad-phase and linear-"
+         "solve time per Newton iteration (summary timings divided by the Newton iterations), "
+         "peak resident memory and wall time. Slopes: least-squares lines of log(value) on "
+         f"log(N²) over N = {SCALE_FIT_FROM}..64; " + "; ".join(notes) + ". Targets: "
+         + "; ".join(verdicts) + ".", figures)
+
+
 def read_snapshot(path):
     elements, contacts = {}, []
     for row in read_csv(path):
@@ -373,6 +490,7 @@ def main():
                 "(contacts.csv; 0 without contact) over time, one panel per scene, one line per "
                 "run with contact.", figures)
     cost_per_iteration(out, rows, figures)
+    scale(out, rows, figures)
     for row in rows:
         if row["_record"].get("snapshots"):
             picture(out, row, figures)
