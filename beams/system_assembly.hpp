@@ -68,8 +68,8 @@ class ReducedTangent {
   bool lower_only() const { return lower_only_; }
 
  private:
-  void rebuild(const std::vector<Eigen::Triplet<double>>& triplets,
-               std::span<const int> free_index, int free_count);
+  void rebuild(const std::vector<Eigen::Triplet<double>>& triplets, std::span<const int> free_index,
+               int free_count);
 
   bool lower_only_;
   Eigen::SparseMatrix<double> matrix_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <span>
+#include <unordered_map>
 #include <utility>
 
 #include "formulations/search/centerline.hpp"
@@ -281,14 +282,26 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
     }
   }
   const std::size_t max_revisits = kMaxRevisitsPerCandidate * candidates.size();
+  // The records of each pair, by key, so that superseding them does not scan all
+  // records once per revisit (that scan was quadratic in the number of pairs: half
+  // of the run time of a 32 x 32 weave).
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> records_of;
+  std::size_t indexed = 0;
+  const auto index_records = [&] {
+    for (; indexed < records_.size(); ++indexed) {
+      records_of[key(records_[indexed].pair)].push_back(indexed);
+    }
+  };
+  if (!revisit.empty()) index_records();
   for (std::size_t k = 0; k < revisit.size() && k < max_revisits; ++k) {
     const CandidatePair pair = revisit[k];
     if (!std::binary_search(candidates.begin(), candidates.end(), pair)) continue;
-    for (PairRecord& record : records_) {
-      if (record.pair == pair) record.count = 0;  // superseded
+    if (const auto found = records_of.find(key(pair)); found != records_of.end()) {
+      for (const std::size_t r : found->second) records_[r].count = 0;  // superseded
     }
     handed_to.clear();
     evaluate(model, state, pair, assembly.with_tangent(), handed_to);
+    index_records();
     revisit.insert(revisit.end(), handed_to.begin(), handed_to.end());
   }
 

@@ -176,8 +176,7 @@ void SceneBuilder::read_solver(const TableReader& root) {
   const TableReader reader(
       file, *table, "solver",
       {"convergence", "paper_tolerance", "residual_tolerance", "relative_tolerance",
-       "increment_tolerance", "max_iterations", "easy_iterations", "ordering",
-       "supernodal_above"});
+       "increment_tolerance", "max_iterations", "easy_iterations", "ordering", "supernodal_above"});
   SolverSettings& solver = scene.model.solver;
   if (const std::optional<std::string> test = reader.string("convergence")) {
     if (*test == "strict") {
