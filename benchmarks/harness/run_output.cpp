@@ -454,6 +454,17 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   summary["failure"] = result.failure;
   summary["assembly_time_s"] = finite_or_null(result.assembly_time_s);
   summary["linear_solve_time_s"] = finite_or_null(result.linear_solve_time_s);
+  {
+    const LinearSolverStatistics& linear = result.linear_solver;
+    summary["linear_solver"] = {{"ordering", linear.ordering},
+                                {"factorizations", linear.factorizations},
+                                {"analyses", linear.analyses},
+                                {"supernodal_attempts", linear.supernodal_attempts},
+                                {"supernodal_failures", linear.supernodal_failures},
+                                {"lu_fallbacks", linear.lu_fallbacks},
+                                {"factor_nonzeros", finite_or_null(linear.factor_nonzeros)},
+                                {"factor_flops", finite_or_null(linear.factor_flops)}};
+  }
   int iterations_max = 0;
   double iterations_sum = 0.0;
   for (int iterations : iterations_per_substep_) {
