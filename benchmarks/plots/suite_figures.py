@@ -324,9 +324,11 @@ def scale(out, rows, figures):
                            label=f"{name}: not converged")
             slope = fitted_slope([(p[0], p[1], p[2]) for p in points])
             if slope is not None:
+                fitted = sorted(p[0] for p in points if p[0] >= SCALE_FIT_FROM)
                 texts.append(f"{name} {slope:.2f}")
                 if key == "time_per_newton_iteration_s":
-                    slopes_per_iteration.append((name, slope))
+                    complete = fitted[-1] >= 64 and all(p[3] for p in points if p[0] >= SCALE_FIT_FROM)
+                    slopes_per_iteration.append((name, slope, complete, fitted))
             xs_all += xs
             ys_all += ys
         if not xs_all:
@@ -344,10 +346,19 @@ def scale(out, rows, figures):
             ax.legend(fontsize=7)
     fig.tight_layout()
     verdicts = []
-    for name, slope in slopes_per_iteration:
-        verdicts.append(f"{name}: slope {slope:.2f} "
-                        f"({'meets' if slope <= SCALE_SLOPE_TARGET else 'misses'} the target "
-                        f"≤ {SCALE_SLOPE_TARGET})")
+    for name, slope, complete, fitted in slopes_per_iteration:
+        if complete:
+            verdicts.append(f"{name}: slope {slope:.2f} "
+                            f"({'meets' if slope <= SCALE_SLOPE_TARGET else 'misses'} the target "
+                            f"≤ {SCALE_SLOPE_TARGET})")
+        else:
+            verdicts.append(f"{name}: slope {slope:.2f} over N = "
+                            f"{', '.join(str(n) for n in fitted)} only, with runs that did not "
+                            f"converge or without N = 64: the target ≤ {SCALE_SLOPE_TARGET} is "
+                            "not judged")
+    if not any(n == 64 for n, _ in runs):
+        verdicts.append(f"no N = 64 run: the target N = 64 < {SCALE_TIME_TARGET_S:.0f} s is not "
+                        "judged")
     for name, members in sorted(series.items()):
         largest = max(members, key=lambda m: m[0])
         wall = number(largest[1].get("wall_time_s"))
