@@ -41,8 +41,11 @@ stage "1/3 Release build (-Werror) and every test"
 #   MsmsPoseSweepTest.EverySolveAgreesWithTheExactGapOrExplainsWhy (147 s): 30 000
 #     local solves whose outcome counts depend on the compiler's floating point; under
 #     clang -O1 one near-touching pose (1.45 deg, true penetration 2.6e-6 of l = 0.5)
-#     ends `converged` on the intersection curve and the parallel ceiling is 69, not
-#     65: a known defect of the local problem, reported with the robustness issue.
+#     ended `converged` on the intersection curve, and the parallel count was 69, not
+#     65. The touch test (4.17a) now rejects such a point (its normals are anti-parallel
+#     only to ~1e-6, not to the local tolerance); the ceilings (23 parallel with the
+#     global fallback) were measured with GCC only, so the test stays out of this stage
+#     until a clang run has confirmed them.
 SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-PaperRegressionTest|PaperScreen|PaperConvergence|NtsCrossingCantileversTest.ForceReachesTheRigidLimit|PtpLocalProblemTest.CurvedCenterlineMatchesDenseSampling|MsmsPoseSweepTest.EverySolveAgreesWithTheExactGapOrExplainsWhy}"
 sanitize="${SANITIZE_BUILD_DIR:-$root/build/sanitize}"
 if [ "${SANITIZE:-1}" != 0 ]; then

@@ -549,6 +549,12 @@ int run_bench(const BenchOptions& options) {
     process.exit_code = exit.exit_code;
     process.signal = exit.signal;
     process.peak_rss_kb = exit.peak_rss_kb;
+    // The run's own peak (VmHWM, summary.json) where it wrote one: wait4's is floored
+    // by the harness's own (process.hpp, own_peak_rss_kb).
+    if (const std::optional<json> summary = read_json_file(child.dir / "summary.json");
+        summary && summary->is_object() && summary->value("peak_rss_kb", 0L) > 0) {
+      process.peak_rss_kb = summary->value("peak_rss_kb", 0L);
+    }
     process.elapsed_s = std::chrono::duration<double>(Clock::now() - child.start).count();
     process.log_tail = log_tail(child.dir / "log.txt");
     json harness = {{"fingerprint", fingerprint_of(*child.run)},

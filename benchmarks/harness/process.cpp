@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 
 extern char** environ;
@@ -36,6 +37,20 @@ int run_program(const std::vector<std::string>& arguments) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return -1;
+}
+
+long own_peak_rss_kb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) != 0) continue;
+    try {
+      return std::stol(line.substr(6));
+    } catch (const std::exception&) {
+      return 0;
+    }
+  }
+  return 0;
 }
 
 std::filesystem::path self_executable() {

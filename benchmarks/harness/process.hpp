@@ -27,7 +27,14 @@ std::filesystem::path self_executable();
 pid_t spawn_program(const std::vector<std::string>& arguments,
                     const std::filesystem::path& log_file);
 
-/// How a child ended, with its peak resident memory (wait4's ru_maxrss).
+/// This process's own peak resident memory [kB]: VmHWM of /proc/self/status, 0 where
+/// it cannot be read. Unlike getrusage/wait4's ru_maxrss it starts afresh at exec: a
+/// child started by posix_spawn (vfork semantics) otherwise reports at least the
+/// peak of the harness that started it.
+long own_peak_rss_kb();
+
+/// How a child ended, with its peak resident memory (wait4's ru_maxrss; a floor of the
+/// parent's own peak, see own_peak_rss_kb).
 struct ChildExit {
   pid_t pid = -1;
   int exit_code = -1;  ///< when it exited normally, else −1

@@ -1,4 +1,5 @@
 #include "benchmarks/harness/run_output.hpp"
+#include "benchmarks/harness/process.hpp"
 
 #include "benchmarks/harness/output_files.hpp"
 #include "benchmarks/harness/provenance.hpp"
@@ -446,6 +447,7 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   summary["nonfinite_attempts"] = result.nonfinite_attempts;
   summary["newton_iterations"] = result.newton_iterations;
   summary["wall_time_s"] = finite_or_null(wall_time_s);
+  summary["peak_rss_kb"] = own_peak_rss_kb();
   summary["output_time_s"] = finite_or_null(output_time_s_);
   summary["solve_time_s"] = std::isfinite(wall_time_s)
                                 ? nlohmann::json(wall_time_s - output_time_s_)
