@@ -24,8 +24,16 @@ class ForceContribution {
   virtual void commit(const Model& model, const ModelState& state) = 0;
   /// The sub-step attempt is abandoned; return to the last committed history.
   virtual void rollback() = 0;
-  /// Why the last assemble() returned false (empty if it did not, or no reason is known).
+  /// Why the last assemble() or accept() returned false (empty if it did not, or no
+  /// reason is known).
   virtual std::string failure_reason() const { return {}; }
+  /// The attempt passed the convergence test with `state` (assemble() was last called
+  /// with it). False rejects the attempt, which the solver then bisects like a failed
+  /// one; failure_reason() says why.
+  virtual bool accept(const Model&, const ModelState&) { return true; }
+  /// Whether the last accept() returned false because two bodies passed through each
+  /// other since the last converged state (the tunnelling guard): counted separately.
+  virtual bool crossing_detected() const { return false; }
 };
 
 }  // namespace bc

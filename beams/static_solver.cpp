@@ -191,6 +191,7 @@ double model_size(const Model& model) {
 struct AttemptOutcome {
   bool converged = false;
   bool nonfinite = false;      ///< failed on a NaN/Inf residual, tangent or state
+  bool tunnelled = false;      ///< the contact's tunnelling guard rejected it
   int iterations = 0;          ///< linear solves
   double first_l_error = 0.0;  ///< L-error at iteration 0 (prescribed increment imposed)
   std::string failure;
@@ -239,6 +240,7 @@ class Solver {
       const AttemptOutcome outcome = attempt(step, constraints, dt_try / span, new_time);
       result_.newton_iterations += outcome.iterations;
       if (outcome.nonfinite) ++result_.nonfinite_attempts;
+      if (outcome.tunnelled) ++result_.tunnelling_detected;
       if (outcome.converged) {
         paper_first_l_sum_ += outcome.first_l_error;
         ++paper_first_l_count_;
@@ -267,6 +269,7 @@ class Solver {
       ++level;
       ++pending_bisections;
       ++result_.bisections;
+      if (outcome.tunnelled) ++result_.tunnelling_bisections;
       dt *= 0.5;
     }
     return true;
@@ -331,6 +334,11 @@ class Solver {
       const bool converged = settings.convergence == ConvergenceTest::paper
                                  ? paper_test(iteration, l_error, outcome.first_l_error)
                                  : strict_test(iteration, l_error, d_error, residual);
+      if (converged && contact_ && !contact_->accept(model_, state_)) {
+        outcome.tunnelled = contact_->crossing_detected();
+        outcome.failure = "the converged state was rejected: " + contact_->failure_reason();
+        return outcome;
+      }
       if (converged) {
         outcome.converged = true;
         return outcome;

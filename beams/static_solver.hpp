@@ -16,6 +16,10 @@
 // (1.8). NaN/Inf is looked for in the residual, the tangent and the Newton increment
 // (the state it would produce) of every iteration; such an attempt is bisected like
 // any failed one, counted in SolveResult::nonfinite_attempts and named in the failure.
+// A state that passes the convergence test is accepted only if the contact accepts it
+// (ForceContribution::accept(): the tunnelling guard of docs/formulation.md
+// (6.9)–(6.11)); a rejected one is bisected like a failed attempt and, when the reason
+// is a crossing, counted in tunnelling_detected / tunnelling_bisections.
 #pragma once
 
 #include <functional>
@@ -58,8 +62,13 @@ struct SolveResult {
   int bisections = 0;          ///< total
   int newton_iterations = 0;   ///< total over all attempts
   int nonfinite_attempts = 0;  ///< attempts abandoned on a NaN/Inf residual, tangent or state
-  double final_time = 0.0;     ///< time of the last converged sub-step
-  std::string failure;         ///< empty when converged
+  /// Attempts rejected by the contact's tunnelling guard (two bodies passed through each
+  /// other since the last converged state), and how many of them were bisected (the
+  /// others ended the run).
+  int tunnelling_detected = 0;
+  int tunnelling_bisections = 0;
+  double final_time = 0.0;  ///< time of the last converged sub-step
+  std::string failure;      ///< empty when converged
   double linear_solve_time_s = 0.0;
   double assembly_time_s = 0.0;
   double contact_time_s = 0.0;

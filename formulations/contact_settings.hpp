@@ -39,6 +39,9 @@ struct ContactSettings {
   std::string penalty_rule;  ///< how the penalty was chosen (documentation)
   double margin = -1.0;      ///< broad-phase inflation [m]; < 0: automatic ((6.4))
   bool screen = true;        ///< capsule screen of candidate pairs before their local solve (6.4a)
+  /// Reject (and so bisect) an attempt in which two elements passed through each other
+  /// since the last converged state ((6.9)–(6.11)).
+  bool tunnelling_guard = true;
   std::map<std::string, FormulationTable, std::less<>> tables;  ///< by canonical name
 };
 

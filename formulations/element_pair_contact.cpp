@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iomanip>
 #include <span>
+#include <sstream>
 #include <utility>
 
 #include "formulations/search/centerline.hpp"
@@ -146,6 +148,74 @@ void ElementPairContact::begin_substep(const Model& model, const ModelState& sta
   trial_history_ = committed_history_;
   attempt_status_counts_.fill(0);
   update_broad_phase(model, state);
+  start_candidates_ = broad_phase_->candidates();
+  converged_separation_.clear();
+}
+
+namespace {
+
+std::string short_number(double value) {
+  std::ostringstream text;
+  text << std::setprecision(4) << value;
+  return text.str();
+}
+
+// The closest points lie inside both elements: d is along their common normal.
+bool interior(const CenterlineSeparation& d) { return std::abs(d.s) < 1.0 && std::abs(d.t) < 1.0; }
+
+std::string pair_name(const Model& model, const CandidatePair& pair) {
+  const Element& a = model.elements[pair.element_a];
+  const Element& b = model.elements[pair.element_b];
+  return model.beams[a.beam].name + "[" + std::to_string(a.index_in_beam) + "] / " +
+         model.beams[b.beam].name + "[" + std::to_string(b.index_in_beam) + "]";
+}
+
+}  // namespace
+
+bool ElementPairContact::pair_crossed(const Model& model, const ModelState& state,
+                                      const CandidatePair& pair) {
+  const std::uint64_t pair_key = key(pair);
+  auto found = converged_separation_.find(pair_key);
+  if (found == converged_separation_.end()) {
+    found =
+        converged_separation_
+            .emplace(pair_key, element_separation(model, state, pair.element_a, pair.element_b,
+                                                  Configuration::converged, contact_on_chords()))
+            .first;
+  }
+  const CenterlineSeparation& before = found->second;
+  const CenterlineSeparation now = element_separation(model, state, pair.element_a, pair.element_b,
+                                                      Configuration::current, contact_on_chords());
+  // (6.11): around a beam end is a way past, not through; and where the closest points
+  // lie at element ends in both states, d joins two end points, whose direction is no side.
+  if (at_beam_end(model, pair.element_a, before.s) || at_beam_end(model, pair.element_a, now.s) ||
+      at_beam_end(model, pair.element_b, before.t) || at_beam_end(model, pair.element_b, now.t) ||
+      !(interior(before) || interior(now))) {
+    return false;
+  }
+  const double reach = model.section_of(model.elements[pair.element_a]).bounding_radius() +
+                       model.section_of(model.elements[pair.element_b]).bounding_radius();
+  const CrossingTest test = centerline_crossing(before.vector, now.vector, reach);
+  if (!test.crossed) return false;
+  const double side = before.vector.norm();
+  failure_reason_ = "tunnelling guard: pair " + pair_name(model, pair) +
+                    " passed through each other (signed centerline separation " +
+                    short_number(side) + " m at the last converged state, " +
+                    short_number(now.vector.dot(before.vector) / side) +
+                    " m now; the centerlines came within " + short_number(test.closest) +
+                    " m, contact distance " + short_number(reach) + " m)";
+  return true;
+}
+
+bool ElementPairContact::no_pair_crossed(const Model& model, const ModelState& state) {
+  for (const CandidatePair& pair : start_candidates_) {
+    if (pair_crossed(model, state, pair)) return false;
+  }
+  for (const CandidatePair& pair : broad_phase_->candidates()) {
+    if (std::binary_search(start_candidates_.begin(), start_candidates_.end(), pair)) continue;
+    if (pair_crossed(model, state, pair)) return false;
+  }
+  return true;
 }
 
 namespace {
@@ -220,11 +290,7 @@ void ElementPairContact::evaluate(const Model& model, const ModelState& state,
       std::max(trial_local_iterations_max_, evaluation_.local_iterations_max());
   if (evaluation_.failed && !evaluation_failed_) {
     evaluation_failed_ = true;
-    const Element& a = model.elements[pair.element_a];
-    const Element& b = model.elements[pair.element_b];
-    failure_reason_ = std::string(name()) + ", pair " + model.beams[a.beam].name + "[" +
-                      std::to_string(a.index_in_beam) + "] / " + model.beams[b.beam].name + "[" +
-                      std::to_string(b.index_in_beam) + "]" +
+    failure_reason_ = std::string(name()) + ", pair " + pair_name(model, pair) +
                       (evaluation_.failure().empty() ? "" : ": " + evaluation_.failure());
   }
   trial_history_[pair_key] = evaluation_.histories;
@@ -260,6 +326,7 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
   trial_local_iterations_max_ = 0;
   trial_penetration_max_ = 0.0;
   evaluation_failed_ = false;
+  crossing_detected_ = false;
   failure_reason_.clear();
   contributions_.clear();
   records_.clear();
@@ -304,6 +371,14 @@ bool ElementPairContact::assemble(const Model& model, const ModelState& state,
   for (int s = 0; s < kLocalStatusCount; ++s) attempt_status_counts_[s] += trial_status_counts_[s];
   statistics_.contact_time_s += seconds_since(start);
   return !evaluation_failed_;
+}
+
+bool ElementPairContact::accept(const Model& model, const ModelState& state) {
+  if (!settings_.tunnelling_guard) return true;
+  const auto start = Clock::now();
+  crossing_detected_ = !no_pair_crossed(model, state);
+  statistics_.contact_time_s += seconds_since(start);
+  return !crossing_detected_;
 }
 
 void ElementPairContact::keep_one_per_contact(const Model& model, std::vector<char>& kept) const {

@@ -26,6 +26,13 @@
 // exactly one is kept: the smaller overshoot beyond its elements, then the one that
 // was assembled before (so the choice does not flip between iterations), then the
 // deeper one (6.8). So a contact is neither lost nor counted twice.
+//
+// Tunnelling guard (6.9)–(6.11), on unless [contact] tunnelling_guard = false: when a
+// state passes the solver's convergence test (accept()), every pair that was a candidate
+// at the start of the attempt or is one now is tested for a reversed centerline
+// separation since the last converged state (formulations/search/crossing_guard.hpp).
+// A crossed pair rejects the state (crossing_detected()), so the solver rolls back and
+// bisects the sub-step.
 #pragma once
 
 #include <array>
@@ -42,6 +49,7 @@
 #include "formulations/contact_formulation.hpp"
 #include "formulations/contact_settings.hpp"
 #include "formulations/search/broad_phase.hpp"
+#include "formulations/search/crossing_guard.hpp"
 
 namespace bc {
 
@@ -127,10 +135,13 @@ class ElementPairContact : public ContactFormulation {
 
   void begin_substep(const Model& model, const ModelState& state) override;
   bool assemble(const Model& model, const ModelState& state, SystemAssembly& assembly) override;
+  /// The tunnelling guard (6.9)–(6.11) at the state that passed the convergence test.
+  bool accept(const Model& model, const ModelState& state) override;
   void commit(const Model& model, const ModelState& state) override;
   void rollback() override;
   std::vector<ContactReport> reports() const override { return committed_reports_; }
   std::string failure_reason() const override { return failure_reason_; }
+  bool crossing_detected() const override { return crossing_detected_; }
   ContactStatistics statistics() const override { return statistics_; }
 
   const BroadPhase& broad_phase() const { return *broad_phase_; }
@@ -165,6 +176,12 @@ class ElementPairContact : public ContactFormulation {
   /// whose enclosures come closer than this.
   virtual double activation_gap() const { return 0.0; }
 
+  /// Whether the formulation's contact geometry is spanned by the end-node chords of
+  /// the elements (MS-MS, node-to-surface) rather than the centerlines through all
+  /// nodes (point-to-point, line-to-line): the tunnelling guard's side indicator (6.9)
+  /// is taken on the same curves.
+  virtual bool contact_on_chords() const { return false; }
+
  private:
   static std::uint64_t key(const CandidatePair& pair);
   /// (6.4a): the capsules around the two element chords, radius R + sagitta, are more
@@ -182,6 +199,11 @@ class ElementPairContact : public ContactFormulation {
   void keep_one_per_contact(const Model& model, std::vector<char>& kept) const;
   void assemble_kept(const Model& model, const std::vector<char>& kept, SystemAssembly& assembly);
   void update_broad_phase(const Model& model, const ModelState& state);
+  /// The tunnelling guard (6.9)–(6.11) over the pairs that were candidates at the start
+  /// of the attempt and those that are now: false (with failure_reason_) if one crossed.
+  bool no_pair_crossed(const Model& model, const ModelState& state);
+  /// (6.10) for one pair; sets failure_reason_ when it crossed.
+  bool pair_crossed(const Model& model, const ModelState& state, const CandidatePair& pair);
 
   /// Contributions of the current pass, and per pair its DOFs and where its
   /// contributions start in `contributions_`.
@@ -195,7 +217,12 @@ class ElementPairContact : public ContactFormulation {
   std::vector<PairRecord> records_;
   std::vector<char> carried_before_;  ///< per contribution
   bool evaluation_failed_ = false;
+  bool crossing_detected_ = false;
   std::string failure_reason_;
+  /// Tunnelling guard: the candidates at the start of the attempt, and the centerline
+  /// separations (6.9) of the pairs in the converged configuration of the sub-step.
+  std::vector<CandidatePair> start_candidates_;
+  std::unordered_map<std::uint64_t, CenterlineSeparation> converged_separation_;
 
   ContactSettings settings_;
   std::unique_ptr<BroadPhase> broad_phase_;

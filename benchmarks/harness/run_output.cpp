@@ -444,6 +444,11 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   summary["substeps"] = result.substeps;
   summary["bisections"] = result.bisections;
   summary["nonfinite_attempts"] = result.nonfinite_attempts;
+  nlohmann::ordered_json tunnelling;
+  tunnelling["guard"] = formulation_.has_value() && scene_.contact.tunnelling_guard;
+  tunnelling["detected"] = result.tunnelling_detected;
+  tunnelling["bisections"] = result.tunnelling_bisections;
+  summary["tunnelling"] = std::move(tunnelling);
   summary["newton_iterations"] = result.newton_iterations;
   summary["wall_time_s"] = finite_or_null(wall_time_s);
   summary["output_time_s"] = finite_or_null(output_time_s_);

@@ -752,8 +752,8 @@ void SceneBuilder::read_steps(const TableReader& root) {
 void SceneBuilder::read_contact(const TableReader& root) {
   const toml::table* table = root.table("contact");
   if (table == nullptr) return;
-  std::vector<std::string_view> allowed{"formulation", "penalty", "penalty_rule", "margin",
-                                        "screen"};
+  std::vector<std::string_view> allowed{"formulation", "penalty", "penalty_rule",
+                                        "margin",      "screen",  "tunnelling_guard"};
   for (const FormulationEntry& entry : formulation_registry()) allowed.push_back(entry.name);
   const TableReader reader(file, *table, "contact", allowed);
   ContactSettings& contact = scene.contact;
@@ -779,6 +779,7 @@ void SceneBuilder::read_contact(const TableReader& root) {
   contact.penalty_rule = reader.string("penalty_rule").value_or("");
   contact.margin = reader.number("margin").value_or(contact.margin);
   contact.screen = reader.boolean("screen", contact.screen);
+  contact.tunnelling_guard = reader.boolean("tunnelling_guard", contact.tunnelling_guard);
   for (const FormulationEntry& entry : formulation_registry()) {
     const toml::table* own = reader.table(entry.name);
     if (own == nullptr) continue;

@@ -244,7 +244,23 @@ const Cell& SuiteTable::at(std::size_t row, std::string_view column) const {
 /// why), or it converged without ever finding the contact its reference run found
 /// (how its local problems ended, and the equivalent radius it used for a section
 /// that is not a circle). Empty when neither applies.
+std::string contact_remark(const json& record, const json* reference);
+
+/// The remark, followed by how many attempts the tunnelling guard rejected
+/// (docs/formulation.md (6.10)) when it rejected any.
 std::string run_remark(const json& record, const json* reference) {
+  std::string remark = contact_remark(record, reference);
+  const std::optional<double> detected =
+      number_at(object_at(object_at(record, "summary"), "tunnelling"), "detected");
+  if (detected && *detected > 0.0) {
+    remark += std::string(remark.empty() ? "" : "; ") +
+              std::to_string(static_cast<long long>(*detected)) +
+              " attempts rejected by the tunnelling guard";
+  }
+  return remark;
+}
+
+std::string contact_remark(const json& record, const json* reference) {
   const json& summary = object_at(record, "summary");
   if (text_at(record, "status") != "converged") {
     std::string failure = text_at(record, "failure");

@@ -51,6 +51,8 @@ class MsmsContact final : public ElementPairContact {
   /// ζ shifted by ∓2 across the end it left through, A and B swapped with the pair (6.6).
   std::optional<ContactPointHistory> transfer_history(const ContactPointHistory& exit, int side_a,
                                                       int side_b, bool swapped) const override;
+  /// Its surfaces are spanned by the end-node chords (3.6): the guard (6.9) uses them.
+  bool contact_on_chords() const override { return true; }
 
  private:
   MsmsSettings settings_;

@@ -80,6 +80,8 @@ class NodeToSurfaceContact final : public ElementPairContact {
   /// when the neighbour pair is swapped (header comment).
   std::optional<ContactPointHistory> transfer_history(const ContactPointHistory& exit, int side_a,
                                                       int side_b, bool swapped) const override;
+  /// Its surfaces are those of MS-MS, on the end-node chords: the guard (6.9) uses them.
+  bool contact_on_chords() const override { return true; }
 
  private:
   /// One pass: the slave points of `slave` (global `slave_element`) on `master`, point
