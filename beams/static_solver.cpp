@@ -334,7 +334,7 @@ class Solver {
       const bool converged = settings.convergence == ConvergenceTest::paper
                                  ? paper_test(iteration, l_error, outcome.first_l_error)
                                  : strict_test(iteration, l_error, d_error, residual);
-      if (converged && contact_ && !contact_->accept(model_, state_)) {
+      if (converged && contact_ && !accept_state()) {
         outcome.tunnelled = contact_->crossing_detected();
         outcome.failure = "the converged state was rejected: " + contact_->failure_reason();
         return outcome;
@@ -380,6 +380,14 @@ class Solver {
         return outcome;
       }
     }
+  }
+
+  // The contact's verdict on a state that passed the convergence test.
+  bool accept_state() {
+    const auto start = Clock::now();
+    const bool accepted = contact_->accept(model_, state_);
+    result_.contact_time_s += seconds_since(start);
+    return accepted;
   }
 
   // (2.25): L ≤ τ and (k = 0 or D ≤ τ_D X or L ≤ 10⁻³ τ), τ from (2.24).

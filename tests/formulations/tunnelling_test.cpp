@@ -8,11 +8,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "beams/static_solver.hpp"
+#include "benchmarks/harness/run_scene.hpp"
 #include "benchmarks/harness/scene.hpp"
 #include "formulations/contact_factory.hpp"
 #include "formulations/element_pair_contact.hpp"
@@ -377,6 +381,41 @@ TEST(ThinBeamsPassThrough, FormulationsThatMissTheContactStopWithTheReason) {
         << run.result.failure;
     EXPECT_EQ(run.result.tunnelling_detected, run.result.tunnelling_bisections + 1);
   }
+}
+
+// summary.json counts the rejections: the thin press with MS-MS (one rejected attempt,
+// bisected) and with the guard off (none, guard false); the failure of a formulation
+// that cannot keep the contact names the guard.
+TEST(ThinBeamsPassThrough, SummaryCountsTheRejections) {
+  const std::filesystem::path root =
+      std::filesystem::temp_directory_path() / "tunnelling_test_summary";
+  std::filesystem::remove_all(root);
+  const auto summary_of = [&](const std::string& name, const std::string& formulation, bool guard) {
+    Scene scene = read_scene(scene_path("stress/thin_beams_pass_through.toml"));
+    scene.contact.tunnelling_guard = guard;
+    RunOptions options;
+    options.output_dir = root / name;
+    options.formulation = formulation;
+    options.progress = false;
+    run_scene(scene, options);
+    return nlohmann::json::parse(read_text(options.output_dir / "summary.json"));
+  };
+  const nlohmann::json on = summary_of("on", "msms", true);
+  EXPECT_TRUE(on.at("converged").get<bool>());
+  EXPECT_TRUE(on.at("tunnelling").at("guard").get<bool>());
+  EXPECT_EQ(on.at("tunnelling").at("detected").get<int>(), 1);
+  EXPECT_EQ(on.at("tunnelling").at("bisections").get<int>(), 1);
+  EXPECT_EQ(on.at("bisections").get<int>(), 1);
+  const nlohmann::json off = summary_of("off", "msms", false);
+  EXPECT_TRUE(off.at("converged").get<bool>());
+  EXPECT_FALSE(off.at("tunnelling").at("guard").get<bool>());
+  EXPECT_EQ(off.at("tunnelling").at("detected").get<int>(), 0);
+  const nlohmann::json stopped = summary_of("nts", "node_to_surface", true);
+  EXPECT_FALSE(stopped.at("converged").get<bool>());
+  EXPECT_EQ(stopped.at("tunnelling").at("detected").get<int>(),
+            stopped.at("tunnelling").at("bisections").get<int>() + 1);
+  EXPECT_NE(stopped.at("failure").get<std::string>().find("tunnelling guard"), std::string::npos);
+  std::filesystem::remove_all(root);
 }
 
 }  // namespace
