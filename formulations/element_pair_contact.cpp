@@ -160,9 +160,6 @@ std::string short_number(double value) {
   return text.str();
 }
 
-// The closest points lie inside both elements: d is along their common normal.
-bool interior(const CenterlineSeparation& d) { return std::abs(d.s) < 1.0 && std::abs(d.t) < 1.0; }
-
 std::string pair_name(const Model& model, const CandidatePair& pair) {
   const Element& a = model.elements[pair.element_a];
   const Element& b = model.elements[pair.element_b];
@@ -188,11 +185,7 @@ bool ElementPairContact::pair_crossed(const Model& model, const ModelState& stat
                                                       Configuration::current, contact_on_chords());
   // (6.11): around a beam end is a way past, not through; and where the closest points
   // lie at element ends in both states, d joins two end points, whose direction is no side.
-  if (at_beam_end(model, pair.element_a, before.s) || at_beam_end(model, pair.element_a, now.s) ||
-      at_beam_end(model, pair.element_b, before.t) || at_beam_end(model, pair.element_b, now.t) ||
-      !(interior(before) || interior(now))) {
-    return false;
-  }
+  if (!crossing_testable(model, pair.element_a, pair.element_b, before, now)) return false;
   const double reach = model.section_of(model.elements[pair.element_a]).bounding_radius() +
                        model.section_of(model.elements[pair.element_b]).bounding_radius();
   const CrossingTest test = centerline_crossing(before.vector, now.vector, reach);

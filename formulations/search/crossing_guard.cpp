@@ -99,4 +99,14 @@ bool at_beam_end(const Model& model, int element, double xi) {
   return (xi <= -1.0 && e.index_in_beam == 0) || (xi >= 1.0 && e.index_in_beam == last);
 }
 
+bool crossing_testable(const Model& model, int element_a, int element_b,
+                       const CenterlineSeparation& before, const CenterlineSeparation& now) {
+  const auto inside = [](const CenterlineSeparation& d) {
+    return std::abs(d.s) < 1.0 && std::abs(d.t) < 1.0;
+  };
+  return !at_beam_end(model, element_a, before.s) && !at_beam_end(model, element_a, now.s) &&
+         !at_beam_end(model, element_b, before.t) && !at_beam_end(model, element_b, now.t) &&
+         (inside(before) || inside(now));
+}
+
 }  // namespace bc

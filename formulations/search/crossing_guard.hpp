@@ -56,4 +56,10 @@ CrossingTest centerline_crossing(const Vec3& before, const Vec3& now, double rea
 /// continues the beam.
 bool at_beam_end(const Model& model, int element, double xi);
 
+/// (6.11): whether the pair (element_a, element_b) is tested with these separations: no
+/// closest point at a beam end in either state, and inside both elements (|s|, |t| < 1)
+/// in at least one state (otherwise d joins element end points and has no side).
+bool crossing_testable(const Model& model, int element_a, int element_b,
+                       const CenterlineSeparation& before, const CenterlineSeparation& now);
+
 }  // namespace bc

@@ -932,6 +932,20 @@ TEST(BenchCommandTest, ARunThatCannotConvergeIsListedAndExitsWithOne) {
   expect_no_nonfinite_under(sandbox.work());
 }
 
+// The remark column names the attempts the tunnelling guard rejected
+// (docs/formulation.md (6.10)): the thin-beam press with MS-MS rejects one.
+TEST(BenchCommandTest, TheRemarkCountsTunnellingRejections) {
+  const BenchSandbox sandbox;
+  sandbox.scene("tiny/thin.toml",
+                read_text(kSource / "benchmarks/scenes/stress/thin_beams_pass_through.toml"));
+  sandbox.suite("thin", "[[runs]]\nscenes = [\"tiny/thin.toml\"]\n");
+  const CliRun run = sandbox.run({"bench", "thin", "--no-figures"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const auto rows = read_runs_csv(sandbox.work() / "results/thin/runs.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].at("remark"), "1 attempts rejected by the tunnelling guard");
+}
+
 TEST(BenchCommandTest, TablesAndFiguresAreWrittenWithoutNaN) {
   const BenchSandbox sandbox;
   const CliRun run = sandbox.run({"bench", "tiny", "--jobs", "2"});

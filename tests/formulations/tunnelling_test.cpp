@@ -181,6 +181,50 @@ TEST(CrossingDetector, BeamEndsAreNotTunnels) {
   EXPECT_TRUE(at_beam_end(long_beam, 2, 1.0));
 }
 
+// Two beams of three 1 m elements in the plane z = 0: A along x from (−1, 0) to (2, 0),
+// B along y at x = 1.1 from y = −0.8 to 1.9, so B's middle element B[1] runs from
+// (1.1, 0.1) to (1.1, 1.0), diagonally off the end of A's middle element A[1].
+Model diagonal_beams() {
+  Model model;
+  model.materials.push_back(Material{"steel", 2.0e11, 0.3});
+  model.sections.push_back(NamedSection{"rod", SuperellipseSection(0.05, 0.05, 2.0)});
+  add_straight_beam(model, "A", Vec3(-1.0, 0.0, 0.0), Vec3(2.0, 0.0, 0.0), 3, ElementType::linear,
+                    0, 0, Vec3::UnitZ());
+  add_straight_beam(model, "B", Vec3(1.1, -0.8, 0.0), Vec3(1.1, 1.9, 0.0), 3, ElementType::linear,
+                    0, 0, Vec3::UnitZ());
+  return model;
+}
+
+TEST(CrossingDetector, EndPointSeparationsInBothStatesHaveNoSide) {
+  const Model model = diagonal_beams();
+  ModelState state = initial_state(model);
+  // B moved by (−1.2, −1.1): B[1] now runs from (−0.1, −1.0) to (−0.1, −0.1), diagonally
+  // off A[1]'s other end. The corner-to-corner separation reversed, and its straight
+  // path runs through zero, but the elements went around each other, not through.
+  translate_beam(model, state, 1, Vec3(-1.2, -1.1, 0.0));
+  const int a1 = 1, b1 = 4;
+  const CenterlineSeparation before =
+      element_separation(model, state, a1, b1, Configuration::converged, false);
+  const CenterlineSeparation now =
+      element_separation(model, state, a1, b1, Configuration::current, false);
+  EXPECT_NEAR((before.vector - Vec3(-0.1, -0.1, 0.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((now.vector - Vec3(0.1, 0.1, 0.0)).norm(), 0.0, 1e-12);
+  EXPECT_TRUE(centerline_crossing(before.vector, now.vector, 0.1).crossed);
+  EXPECT_FALSE(crossing_testable(model, a1, b1, before, now));
+  // A state in which the closest points are inside both elements is tested: B[1] over
+  // the middle of A[1] (an end of B[1] is a joint with B[0] and B[2], not a beam end).
+  CenterlineSeparation inside = now;
+  inside.s = 0.2;
+  inside.t = -0.5;
+  EXPECT_TRUE(crossing_testable(model, a1, b1, before, inside));
+  EXPECT_TRUE(crossing_testable(model, a1, b1, inside, now));
+  // A closest point at a beam end (A's start, ξ = −1 on A[0]) is never tested.
+  inside.s = -1.0;
+  EXPECT_FALSE(crossing_testable(model, 0, b1, inside, inside));
+  EXPECT_TRUE(
+      crossing_testable(model, 1, b1, inside, CenterlineSeparation{Vec3::Zero(), 0.0, 0.0}));
+}
+
 TEST(CrossingDetector, ElementSeparationInConvergedAndCurrentConfiguration) {
   const Model model = two_wires();
   ModelState state = initial_state(model);
