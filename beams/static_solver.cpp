@@ -196,6 +196,7 @@ double model_size(const Model& model) {
 struct AttemptOutcome {
   bool converged = false;
   bool nonfinite = false;      ///< failed on a NaN/Inf residual, tangent or state
+  bool tunnelled = false;      ///< the contact's tunnelling guard rejected it
   int iterations = 0;          ///< linear solves
   double first_l_error = 0.0;  ///< L-error at iteration 0 (prescribed increment imposed)
   std::string failure;
@@ -245,6 +246,7 @@ class Solver {
       const AttemptOutcome outcome = attempt(step, constraints, dt_try / span, new_time);
       result_.newton_iterations += outcome.iterations;
       if (outcome.nonfinite) ++result_.nonfinite_attempts;
+      if (outcome.tunnelled) ++result_.tunnelling_detected;
       if (outcome.converged) {
         paper_first_l_sum_ += outcome.first_l_error;
         ++paper_first_l_count_;
@@ -273,6 +275,7 @@ class Solver {
       ++level;
       ++pending_bisections;
       ++result_.bisections;
+      if (outcome.tunnelled) ++result_.tunnelling_bisections;
       dt *= 0.5;
     }
     return true;
@@ -338,6 +341,11 @@ class Solver {
           settings.convergence == ConvergenceTest::paper
               ? paper_test(iteration, l_error, outcome.first_l_error)
               : strict_test(iteration, l_error, d_error, residual, constraints.constrained);
+      if (converged && contact_ && !accept_state()) {
+        outcome.tunnelled = contact_->crossing_detected();
+        outcome.failure = "the converged state was rejected: " + contact_->failure_reason();
+        return outcome;
+      }
       if (converged) {
         outcome.converged = true;
         return outcome;
@@ -379,6 +387,14 @@ class Solver {
         return outcome;
       }
     }
+  }
+
+  // The contact's verdict on a state that passed the convergence test.
+  bool accept_state() {
+    const auto start = Clock::now();
+    const bool accepted = contact_->accept(model_, state_);
+    result_.contact_time_s += seconds_since(start);
+    return accepted;
   }
 
   // (2.25): L ≤ τ and (k = 0 or D ≤ τ_D X or L ≤ 10⁻³ τ), τ from (2.24); or (2.25b):

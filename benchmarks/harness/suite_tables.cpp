@@ -247,7 +247,23 @@ const Cell& SuiteTable::at(std::size_t row, std::string_view column) const {
 /// that is not a circle), or, without a reference, the contact the closed form predicts
 /// or another formulation found on the same scene (`peer_contacts`: the most active
 /// contacts of any run of the scene). Empty when none applies.
+std::string contact_remark(const json& record, const json* reference, double peer_contacts);
+
+/// The remark, followed by how many attempts the tunnelling guard rejected
+/// (docs/formulation.md (6.10)) when it rejected any.
 std::string run_remark(const json& record, const json* reference, double peer_contacts) {
+  std::string remark = contact_remark(record, reference, peer_contacts);
+  const std::optional<double> detected =
+      number_at(object_at(object_at(record, "summary"), "tunnelling"), "detected");
+  if (detected && *detected > 0.0) {
+    remark += std::string(remark.empty() ? "" : "; ") +
+              std::to_string(static_cast<long long>(*detected)) +
+              " attempts rejected by the tunnelling guard";
+  }
+  return remark;
+}
+
+std::string contact_remark(const json& record, const json* reference, double peer_contacts) {
   const json& summary = object_at(record, "summary");
   if (text_at(record, "status") != "converged") {
     std::string failure = text_at(record, "failure");
