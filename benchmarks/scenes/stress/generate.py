@@ -475,7 +475,8 @@ def alternating_scenes():
 
 def suite(scenes):
     text = header([
-        "The stress suite (docs/scenes.md §3, issue 9 §5): every stress scene with every",
+        "The stress suite (docs/scenes.md §3, issue 9 §5): every stress scene (the thin-beam",
+        "pass-through of the tunnelling guard included) with every",
         "formulation, MS-MS gaps certified (verify), the crossing cantilevers (θ > 0)",
         "against the closed form (7.4). results/stress/ is written by",
         "  beamcontact bench stress --out results/stress --runs runs/stress --jobs 2",
@@ -485,7 +486,7 @@ description = "Stress: crossing angle 90 deg to parallel, flat faces, sliding ac
 verify = true
 
 [[runs]]
-scenes = ["stress/sliding_across_elements.toml",
+scenes = ["stress/sliding_across_elements.toml", "stress/thin_beams_pass_through.toml",
 """
     groups = ["crossing_angle", "flat_faces", "sliding", "alternating", "slenderness", "penalty"]
     text += ",\n".join(f'          "stress/{g}/*.toml"' for g in groups) + "]\n"
