@@ -53,7 +53,8 @@
 //     far-side critical points, e.g. A's back against B's back, which also have s < 0
 //     and anti-parallel normals);
 //     otherwise the search goes on (step 1 leaves it, step 2 tries the next start).
-//  2c. Global fallback ((4.22)–(4.24), msms_global_search.hpp; options.global_fallback):
+//  2c. Global fallback ((4.22)–(4.24), msms_global_search.hpp; options.global_fallback,
+//     off by default):
 //     when a pair without penetrating history ends not_converged, intersection_root or
 //     near_parallel without r = 0 and opposed normals, and the capsules around its
 //     chords overlap, the signed distance of A's surface to B's is minimized over A's
@@ -132,7 +133,9 @@ struct MsmsLocalOptions {
   double zeta_tolerance = 1e-10;          ///< |ζ| ≤ 1 + this counts as inside the element
   /// After a local solution that (4.24) distrusts, the global search (4.22) and a Newton
   /// polish from its minimizer (msms_global_search.hpp); kept if it solves the problem.
-  bool global_fallback = true;
+  /// Off by default: on the paper cases it recovers nothing and costs up to 25 % of the
+  /// solve (docs/formulation.md, "Global fallback").
+  bool global_fallback = false;
   int global_evaluations = 150;  ///< DIRECT-L evaluation cap of the global search
 };
 

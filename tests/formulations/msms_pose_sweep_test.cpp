@@ -330,6 +330,7 @@ TEST(MsmsPoseSweepTest, EverySolveAgreesWithTheExactGapOrExplainsWhy) {
   std::mt19937_64 rng(kSeed);
   MsmsLocalOptions options;
   options.zeta_tolerance = kPossibleNeighbourZeta;
+  options.global_fallback = true;  // (4.22)–(4.24), off by default in the contact
   Tally tally;
   std::vector<std::string> failures;           // crossing axes: none allowed
   std::vector<std::string> parallel_failures;  // parallel axes: the known limitation below

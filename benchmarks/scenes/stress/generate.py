@@ -491,6 +491,13 @@ scenes = ["stress/sliding_across_elements.toml", "stress/thin_beams_pass_through
     groups = ["crossing_angle", "flat_faces", "sliding", "alternating", "slenderness", "penalty"]
     text += ",\n".join(f'          "stress/{g}/*.toml"' for g in groups) + "]\n"
     text += 'formulations = ["all"]\n'
+    text += (
+        "\n# MS-MS with its global fallback (docs/formulation.md (4.22)-(4.24)), off by default.\n"
+        "[[runs]]\n"
+        'scenes = ["stress/sliding_across_elements.toml", "stress/thin_beams_pass_through.toml",\n'
+    )
+    text += ",\n".join(f'          "stress/{g}/*.toml"' for g in groups) + "]\n"
+    text += 'formulations = ["msms"]\n[runs.sweep]\nmsms.global_fallback = true\n'
     for path, analytic in scenes:
         if not analytic:
             continue
