@@ -89,6 +89,22 @@ def holding_forces(length: float, elements: int, phase: float) -> list[float]:
     return forces
 
 
+def beam_block(name, start, end, elements, section):
+    """One [[beam]] table of a straight quadratic fibre, b axis vertical."""
+    return [
+        "[[beam]]",
+        f'name = "{name}"',
+        f"start = {start}",
+        f"end = {end}",
+        f"elements = {elements}",
+        'element_type = "quadratic"',
+        f'section = "{section}"',
+        'material = "fibre"',
+        "b_axis = [0.0, 0.0, 1.0]",
+        "",
+    ]
+
+
 def fmt(value: float) -> str:
     text = repr(round(float(value), 12))
     return text
@@ -157,31 +173,11 @@ def weave(n: int) -> str:
         "",
     ]
     for i, y in enumerate(weft_y):
-        out += [
-            "[[beam]]",
-            f'name = "weft{i}"',
-            f"start = [0.0, {fmt(y)}, 0.0]",
-            f"end = [{fmt(weft_length)}, {fmt(y)}, 0.0]",
-            f"elements = {weft_elements}",
-            'element_type = "quadratic"',
-            'section = "weft"',
-            'material = "fibre"',
-            "b_axis = [0.0, 0.0, 1.0]",
-            "",
-        ]
+        out += beam_block(f"weft{i}", f"[0.0, {fmt(y)}, 0.0]",
+                          f"[{fmt(weft_length)}, {fmt(y)}, 0.0]", weft_elements, "weft")
     for j, x in enumerate(warp_x):
-        out += [
-            "[[beam]]",
-            f'name = "warp{j}"',
-            f"start = [{fmt(x)}, 0.0, 0.0]",
-            f"end = [{fmt(x)}, {fmt(warp_length)}, 0.0]",
-            f"elements = {warp_elements}",
-            'element_type = "quadratic"',
-            'section = "warp"',
-            'material = "fibre"',
-            "b_axis = [0.0, 0.0, 1.0]",
-            "",
-        ]
+        out += beam_block(f"warp{j}", f"[{fmt(x)}, 0.0, 0.0]",
+                          f"[{fmt(x)}, {fmt(warp_length)}, 0.0]", warp_elements, "warp")
     for i in range(n):
         for end in ("start", "end"):
             driven = "true" if (i == twisted and end == "end") else "false"
