@@ -10,6 +10,8 @@
 //                     pair turned to 15°, ω = 0.5, line and point parts both evaluated
 //   node_to_surface   nts_pair_kernel (nts_pair_kernel.hpp, §11), A the slave, 4 × 8,
 //                     8 × 16 and 16 × 32 slave points
+//   msms ring point   msms_ring_pair_kernel (msms_multi_point.hpp, (5.12)–(5.14)): one ring
+//                     point of the multi-point MS-MS on the pair turned to 1° (near-parallel)
 // and building blocks: the MS-MS local solve, its global fallback (4.22)–(4.23) and
 // one superellipse point.
 // "warm": every point starts from the history of the previous evaluation (a Newton
@@ -33,6 +35,7 @@
 #include "formulations/all_angle/all_angle_contact.hpp"
 #include "formulations/line_to_line/ltl_contact.hpp"
 #include "formulations/msms/msms_global_search.hpp"
+#include "formulations/msms/msms_multi_point.hpp"
 #include "formulations/msms/msms_pair_kernel.hpp"
 #include "formulations/node_to_surface/nts_pair_kernel.hpp"
 #include "formulations/point_to_point/ptp_contact.hpp"
@@ -142,6 +145,31 @@ void BM_Msms(benchmark::State& state, Start start) {
 }
 BENCHMARK_CAPTURE(BM_Msms, warm, Start::warm);
 BENCHMARK_CAPTURE(BM_Msms, cold, Start::cold);
+
+// One ring point (ζ_A = −0.25, ring 1 of 4) of the pair turned to 1°, where the multi-point
+// MS-MS carries it with ring points only (λ = 1 below 2°).
+void BM_MsmsRingPoint(benchmark::State& state, Start start) {
+  const BenchmarkPair pair(std::numbers::pi / 180.0);
+  const double zeta = msms_ring_zeta(1, 4);
+  MsmsPairResult result;
+  const MsmsLocalOptions options;
+  msms_ring_pair_kernel(pair.a, pair.b, kPenalty, zeta,
+                        msms_ring_initial_guess(pair.a, pair.b, zeta), options, true, result);
+  if (!result.active) state.SkipWithError("benchmark ring point is not in contact");
+  const Eigen::Vector4d converged = result.local.c;
+  const AllocationProbe probe;
+  for (auto _ : state) {
+    const Eigen::Vector4d from =
+        start == Start::warm ? converged : msms_ring_initial_guess(pair.a, pair.b, zeta);
+    msms_ring_pair_kernel(pair.a, pair.b, kPenalty, zeta, from, options, true, result);
+    benchmark::DoNotOptimize(result.tangent.data());
+  }
+  probe.report(state);
+  report(state, 1, result.active ? 1 : 0);
+  state.counters["local_iterations"] = result.local.iterations;
+}
+BENCHMARK_CAPTURE(BM_MsmsRingPoint, warm, Start::warm);
+BENCHMARK_CAPTURE(BM_MsmsRingPoint, cold, Start::cold);
 
 // ------------------------------------------------------------------- point-to-point
 

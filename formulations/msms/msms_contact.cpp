@@ -37,6 +37,17 @@ MsmsSettings read_msms_settings(const Model&, const ContactSettings& settings,
   // Points slightly beyond an element end act as contacts ("possible neighbours",
   // (6.5)); the manager decides which pair carries them.
   msms.local.zeta_tolerance = kPossibleNeighbourZeta;
+  msms.multi_point.points = reader.integer_in("multi_point", msms.multi_point.points, 0, 64);
+  msms.multi_point.full_angle_deg = reader.number_in(
+      "multi_point_full_angle", msms.multi_point.full_angle_deg, 0.0, 45.0, false, true);
+  msms.multi_point.off_angle_deg = reader.number_in(
+      "multi_point_off_angle", msms.multi_point.off_angle_deg, 0.0, 45.0, true, false);
+  if (!(msms.multi_point.off_angle_deg > msms.multi_point.full_angle_deg)) {
+    reader.fail("multi_point_off_angle",
+                "expected an angle [deg] larger than multi_point_full_angle (" +
+                    std::to_string(msms.multi_point.full_angle_deg) + "), got " +
+                    std::to_string(msms.multi_point.off_angle_deg));
+  }
   return msms;
 }
 
@@ -70,6 +81,10 @@ double overshoot(const Eigen::Vector4d& c) {
 
 int side_of(double zeta) { return zeta > 1.0 ? 1 : (zeta < -1.0 ? -1 : 0); }
 
+// A ring point without history whose start projects beyond B by more than this (in ζ_B)
+// is not solved in this pair.
+constexpr double kRingProjectionSlack = 0.5;
+
 }  // namespace
 
 void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
@@ -78,6 +93,48 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
                                 PairEvaluation& out) {
   const ElementSurfaceNodes a = element_surface_nodes(model, state, pair.element_a);
   const ElementSurfaceNodes b = element_surface_nodes(model, state, pair.element_b);
+  out.dof_count = 24;
+  end_node_dofs(model, pair.element_a, out.dofs, 0);
+  end_node_dofs(model, pair.element_b, out.dofs, 12);
+  const MsmsMultiPointOptions& multi_point = settings_.multi_point;
+  out.histories.assign(1 + multi_point.points, ContactPointHistory{});
+  if (!multi_point.enabled()) {
+    static const MsmsBlend single_point_only{};
+    evaluate_single_point(a, b, previous, single_point_only, with_tangent, out);
+    return;
+  }
+  const MsmsBlend blend = msms_multi_point_blend(a, b, multi_point, with_tangent);
+  if (blend.weight < 1.0) evaluate_single_point(a, b, previous, blend, with_tangent, out);
+  if (blend.weight > 0.0) evaluate_ring_points(a, b, previous, blend, with_tangent, out);
+}
+
+namespace {
+
+void fill_report(const MsmsPairResult& result, ContactPointContribution& contribution,
+                 bool with_tangent) {
+  const MsmsLocalSolution& local = result.local;
+  contribution.penetration = std::max(0.0, -local.gap);
+  contribution.residual = result.residual;
+  if (with_tangent) contribution.tangent = result.tangent;
+  ContactReport& report = contribution.report;
+  report.zeta_a = local.c[0];
+  report.theta_a = local.c[1];
+  report.zeta_b = local.c[2];
+  report.theta_b = local.c[3];
+  report.gap = local.gap;
+  report.point_a = local.point_a;
+  report.point_b = local.point_b;
+  report.force_on_a = result.force_on_a;
+  report.status = local.status;
+  report.local_iterations = local.iterations;
+}
+
+}  // namespace
+
+void MsmsContact::evaluate_single_point(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
+                                        const std::vector<ContactPointHistory>& previous,
+                                        const MsmsBlend& blend, bool with_tangent,
+                                        PairEvaluation& out) {
   const bool has_history = !previous.empty() && previous.front().valid;
   const Eigen::Vector4d start =
       has_history ? coordinates_of(previous.front()) : msms_initial_guess(a, b);
@@ -91,10 +148,6 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
   out.count_local_problem(local.status, local.iterations);
   global_searches_ += local.global_search ? 1 : 0;
   global_search_recoveries_ += local.global_search_recovered ? 1 : 0;
-  out.dof_count = 24;
-  end_node_dofs(model, pair.element_a, out.dofs, 0);
-  end_node_dofs(model, pair.element_b, out.dofs, 12);
-  out.histories.assign(1, ContactPointHistory{});
   ContactPointHistory& history = out.histories.front();
 
   if (local.status == LocalStatus::not_converged ||
@@ -115,24 +168,57 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
     out.hand_overs.push_back(HandOver{0, side_of(local.c[0]), side_of(local.c[2]), history});
   }
   if (!result.active) return;
-
+  if (blend.weight > 0.0) {
+    scale_into_blend(1.0 - blend.weight, -blend.gradient, -blend.hessian, with_tangent, result);
+  }
   ContactPointContribution& contribution = out.add_contribution(0);
   contribution.identity = 0;
   contribution.overshoot = overshoot(local.c);
-  contribution.penetration = std::max(0.0, -local.gap);
-  contribution.residual = result.residual;
-  if (with_tangent) contribution.tangent = result.tangent;
-  ContactReport& report = contribution.report;
-  report.zeta_a = local.c[0];
-  report.theta_a = local.c[1];
-  report.zeta_b = local.c[2];
-  report.theta_b = local.c[3];
-  report.gap = local.gap;
-  report.point_a = local.point_a;
-  report.point_b = local.point_b;
-  report.force_on_a = result.force_on_a;
-  report.status = local.status;
-  report.local_iterations = local.iterations;
+  fill_report(result, contribution, with_tangent);
+}
+
+void MsmsContact::evaluate_ring_points(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
+                                       const std::vector<ContactPointHistory>& previous,
+                                       const MsmsBlend& blend, bool with_tangent,
+                                       PairEvaluation& out) {
+  const int points = settings_.multi_point.points;
+  const double weight = 1.0 / points;
+  MsmsPairResult result;
+  for (int k = 0; k < points; ++k) {
+    const int slot = 1 + k;
+    const double zeta_a = msms_ring_zeta(k, points);
+    const bool has_history = slot < static_cast<int>(previous.size()) && previous[slot].valid;
+    const bool was_active = has_history && previous[slot].active;
+    const Eigen::Vector4d start =
+        has_history ? coordinates_of(previous[slot]) : msms_ring_initial_guess(a, b, zeta_a);
+    // A ring whose projection lies well beyond B belongs to a neighbouring pair (5.13).
+    if (!has_history && std::abs(start[2]) > 1.0 + kRingProjectionSlack) continue;
+    msms_ring_pair_kernel(a, b, settings_.penalty.value, zeta_a, start, settings_.local,
+                          with_tangent, result);
+    const MsmsLocalSolution& local = result.local;
+    out.count_local_problem(local.status, local.iterations);
+    ContactPointHistory& history = out.histories[slot];
+    if (local.status == LocalStatus::not_converged ||
+        local.status == LocalStatus::intersection_root) {
+      if (has_history) history = previous[slot];
+      if (was_active) {
+        out.fail("ring point " + std::to_string(k) + ": local problem " +
+                 std::string(to_string(local.status)) + " for a point in contact");
+      }
+      continue;
+    }
+    store_coordinates(local.c, history);
+    history.valid = true;
+    history.active = result.active;
+    if (!result.active) continue;
+    scale_into_blend(blend.weight * weight, weight * blend.gradient, weight * blend.hessian,
+                     with_tangent, result);
+    ContactPointContribution& contribution = out.add_contribution(slot);
+    contribution.identity = static_cast<std::uint64_t>(slot);
+    contribution.may_duplicate = false;
+    contribution.overshoot = 0.0;
+    fill_report(result, contribution, with_tangent);
+  }
 }
 
 std::optional<ContactPointHistory> MsmsContact::transfer_history(const ContactPointHistory& exit,
@@ -156,11 +242,19 @@ FormulationEntry msms_formulation_entry() {
       "master-surface to master-surface, one point per element pair (Gay Neto, Pimenta & "
       "Wriggers 2016)";
   entry.documentation = "docs/formulation.md §4–§6";
-  entry.capability = {"superellipse n ≥ 2 (circle, ellipse, near-rectangle)",
-                      "all; near-parallel pairs act on one point (reported near_parallel)", "1",
-                      "N/m"};
-  entry.setting_keys = {"penalty", "local_tolerance", "local_max_iterations", "global_fallback",
-                        "global_evaluations"};
+  entry.capability = {
+      "superellipse n ≥ 2 (circle, ellipse, near-rectangle)",
+      "all; near-parallel pairs act on one point (reported near_parallel) unless "
+      "multi_point is set",
+      "1; with multi_point = K, K ring points below multi_point_off_angle (blended)", "N/m"};
+  entry.setting_keys = {"penalty",
+                        "local_tolerance",
+                        "local_max_iterations",
+                        "global_fallback",
+                        "global_evaluations",
+                        "multi_point",
+                        "multi_point_full_angle",
+                        "multi_point_off_angle"};
   bind_formulation<MsmsContact>(entry, &read_msms_settings);
   return entry;
 }

@@ -12,11 +12,18 @@
 // pair whose closest point leaves the element (|ζ| > 1 + kPossibleNeighbourZeta) is
 // inactive: a neighbouring pair owns it. A local problem that fails on a pair that was
 // in contact fails the evaluation, so the solver bisects the sub-step.
+//
+// Multi-point (off unless [contact.msms] multi_point = K > 0; msms_multi_point.hpp,
+// (5.11)–(5.16)): a pair whose chords are within multi_point_off_angle of parallel also
+// carries K ring points on A (point slots 1 … K, identities 1 … K, never deduplicated:
+// each belongs to the pair whose B it projects onto), blended with the single point
+// (slot 0) by λ; at and below multi_point_full_angle the single point is not evaluated.
 #pragma once
 
 #include "formulations/element_pair_contact.hpp"
 #include "formulations/msms/beam_surface.hpp"
 #include "formulations/msms/msms_local_problem.hpp"
+#include "formulations/msms/msms_multi_point.hpp"
 #include "formulations/registry.hpp"
 
 namespace bc {
@@ -31,10 +38,12 @@ inline constexpr double kPossibleNeighbourZeta = 0.1;
 struct MsmsSettings {
   PenaltyChoice penalty;  ///< ε [N/m]: [contact.msms] penalty, else [contact] penalty
   MsmsLocalOptions local;
+  MsmsMultiPointOptions multi_point;
 };
 
 /// Read [contact.msms] (keys: penalty, local_tolerance, local_max_iterations,
-/// global_fallback, global_evaluations).
+/// global_fallback, global_evaluations, multi_point, multi_point_full_angle,
+/// multi_point_off_angle).
 MsmsSettings read_msms_settings(const Model& model, const ContactSettings& settings,
                                 const SettingsReader& reader);
 
@@ -58,6 +67,15 @@ class MsmsContact final : public ElementPairContact {
   bool contact_on_chords() const override { return true; }
 
  private:
+  /// The single point (slot 0), its contribution scaled by 1 − λ (5.16).
+  void evaluate_single_point(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
+                             const std::vector<ContactPointHistory>& previous,
+                             const MsmsBlend& blend, bool with_tangent, PairEvaluation& out);
+  /// The ring points (slots 1 … K), each scaled by λ w_k (5.16).
+  void evaluate_ring_points(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
+                            const std::vector<ContactPointHistory>& previous,
+                            const MsmsBlend& blend, bool with_tangent, PairEvaluation& out);
+
   MsmsSettings settings_;
   SettingsUsed used_;
   long global_searches_ = 0;

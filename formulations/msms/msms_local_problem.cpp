@@ -590,6 +590,15 @@ Eigen::Vector4d msms_initial_guess(const ElementSurfaceNodes& a, const ElementSu
   return Eigen::Vector4d(s, theta[0], t, theta[1]);
 }
 
+double internal::msms_support_angle(const SuperellipseSection& section, double dx, double dy) {
+  return support_angle(section, dx, dy);
+}
+
+bool internal::msms_point_inside_section(const BeamSurface& surface, double zeta,
+                                         const Vec3& point) {
+  return inside_section(surface, zeta, point);
+}
+
 MsmsLocalSolution solve_msms_local_problem(const ElementSurfaceNodes& a,
                                            const ElementSurfaceNodes& b,
                                            const Eigen::Vector4d& start, bool was_penetrating,

@@ -43,6 +43,26 @@ void msms_normal_alignment_system(const BeamSurface& a, const BeamSurface& b,
                                   const Eigen::Vector4d& c, Eigen::Vector4d& residual,
                                   Eigen::Matrix4d& jacobian);
 
+/// θ of the section point whose outward normal points along (dx, dy) in the section
+/// frame (the support point facing that direction; used by the starts (4.15)).
+double msms_support_angle(const SuperellipseSection& section, double dx, double dy);
+
+/// Whether `point` lies inside the section of `surface` cut at ζ (the penetration
+/// plausibility test of (4.11)).
+bool msms_point_inside_section(const BeamSurface& surface, double zeta, const Vec3& point);
+
+/// Penalty energy, residual, force and moment on A, and (with_tangent) the tangent of one
+/// contact point at the evaluation `ev` of its local problem (5.1)–(5.6), (5.10), with the
+/// inverse `h_inverse` of the local Hessian restricted to the free coordinates (H⁻¹, its
+/// pseudo-inverse (5.7), or the inverse of a block embedded with zeros for coordinates
+/// held fixed, (5.14)). `out.local` and `out.active` are left as they are.
+void msms_penalty_response(const BeamSurface& a, const BeamSurface& b,
+                           const MsmsLocalEvaluation& ev, double penalty,
+                           const Eigen::Matrix4d& h_inverse, bool with_tangent,
+                           Eigen::Matrix<double, 24, 1>& residual,
+                           Eigen::Matrix<double, 24, 24>& tangent, double& energy, Vec3& force_on_a,
+                           Vec3& moment_on_a);
+
 /// Same, on surfaces already built. If `final_evaluation` is non-null it receives
 /// the evaluation at the returned c (used by the pair kernel to avoid re-evaluating).
 MsmsLocalSolution solve_msms_local_problem(const BeamSurface& a, const BeamSurface& b,

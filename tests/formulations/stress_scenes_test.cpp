@@ -8,6 +8,8 @@
 //    residual stalls above the tolerance (2.24), so only (2.25b) can accept it), while
 //    the same press cut short, or with ε = 10¹⁴ N/m (floor above 10⁻⁵ of the forces),
 //    does not converge;
+//  - parallel cantilevers: the single MS-MS point fails, the multi-point MS-MS converges
+//    to line-to-line's force;
 //  - the generated files are what benchmarks/scenes/stress/generate.py writes.
 #include <gtest/gtest.h>
 
@@ -217,6 +219,30 @@ TEST(StressScenesTest, PenaltyBeyondDoublePrecisionFails) {
   const PressRun run = press(parse_scene(text, "eps_1e14.toml"));
   EXPECT_FALSE(run.result.converged);
   EXPECT_NE(run.result.failure.find("no convergence"), std::string::npos) << run.result.failure;
+}
+
+// Parallel cantilevers pressed together (0°): the single MS-MS point fails there (the
+// stress suite), the four ring points per pair of the multi-point MS-MS (5.11)–(5.16)
+// converge, and their resultant agrees with line-to-line's, an independent formulation
+// (circles: no equivalent-radius approximation). Measured: 202.3 N for both; the
+// elliptic section gives 80.02 N against line-to-line's 80.03 N.
+TEST(StressScenesTest, ParallelCantileversWithRingPointsCarryTheLineToLineForce) {
+  const std::string text = read_text(angle_file("circular", "0deg"));
+  const std::string contact = "[contact]\nformulation = \"msms\"\n";
+  ASSERT_NE(text.find(contact), std::string::npos);
+  const PressRun single = press(parse_scene(text, "circular_0deg.toml"));
+  EXPECT_FALSE(single.result.converged);
+  const PressRun rings = press(
+      parse_scene(replace_all(text, "[output]", "[contact.msms]\nmulti_point = 4\n\n[output]"),
+                  "circular_0deg_rings.toml"));
+  ASSERT_TRUE(rings.result.converged) << rings.result.failure;
+  const PressRun line =
+      press(parse_scene(replace_all(text, contact, "[contact]\nformulation = \"line_to_line\"\n"),
+                        "circular_0deg_ltl.toml"));
+  ASSERT_TRUE(line.result.converged) << line.result.failure;
+  EXPECT_GT(rings.force_on_a.norm(), 100.0);
+  EXPECT_NEAR(rings.force_on_a.norm(), line.force_on_a.norm(), 2e-3 * line.force_on_a.norm());
+  EXPECT_LT(rings.force_on_a.z(), -0.999 * rings.force_on_a.norm());  // B pushes A down
 }
 
 // benchmarks/scenes/stress/generate.py --check: the committed scenes and suite are

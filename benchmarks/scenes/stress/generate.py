@@ -498,6 +498,17 @@ scenes = ["stress/sliding_across_elements.toml", "stress/thin_beams_pass_through
     )
     text += ",\n".join(f'          "stress/{g}/*.toml"' for g in groups) + "]\n"
     text += 'formulations = ["msms"]\n[runs.sweep]\nmsms.global_fallback = true\n'
+    text += (
+        "\n# Multi-point MS-MS for near-parallel pairs (docs/formulation.md (5.11)-(5.16)), off by\n"
+        "# default: four ring points per pair, without and with the global fallback.\n"
+        "[[runs]]\n"
+        'scenes = ["stress/sliding_across_elements.toml", "stress/thin_beams_pass_through.toml",\n'
+    )
+    text += ",\n".join(f'          "stress/{g}/*.toml"' for g in groups) + "]\n"
+    text += (
+        'formulations = ["msms"]\n[runs.sweep]\nmsms.multi_point = 4\n'
+        "msms.global_fallback = [false, true]\n"
+    )
     for path, analytic in scenes:
         if not analytic:
             continue

@@ -1,0 +1,289 @@
+// Multi-point MS-MS (formulations/msms/msms_multi_point.hpp, docs/formulation.md
+// (5.11)–(5.16)): the blend λ and its derivatives against finite differences, the ring
+// point's exact gap for parallel straight beams, its residual and tangent against finite
+// differences, and the whole formulation (single point, ring points and blend together)
+// against finite differences in the blend zone and below it.
+#include "formulations/msms/msms_multi_point.hpp"
+#include "tests/formulations/msms_test_support.hpp"
+#include "tests/support/finite_difference.hpp"
+#include "tests/support/formulation_pair.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace bc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kPenalty = 1e5;
+
+struct Pair {
+  ElementSurfaceNodes a, b;
+};
+
+Vec3 random_vector(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  return scale * Vec3(u(rng), u(rng), u(rng));
+}
+
+// The pair with DOF increments δ (24: [u, α] per node, A's two nodes first) added.
+Pair perturbed(const Pair& pair, const Eigen::VectorXd& delta) {
+  Pair p = pair;
+  for (int k = 0; k < 4; ++k) {
+    ElementSurfaceNodes& e = k < 2 ? p.a : p.b;
+    e.position[k % 2] += delta.segment<3>(6 * k);
+    e.alpha[k % 2] += delta.segment<3>(6 * k + 3);
+  }
+  return p;
+}
+
+// A along x from −1 to 1; B of length 2 at `angle_deg` to A about the vertical, its
+// centre above A's ζ = `shift`, the axes 2b − depth apart (b vertical on both); then
+// (with rng) deformed by random node offsets, Q⁰ perturbations and α increments.
+Pair near_parallel_pair(const SuperellipseSection& section, double angle_deg, double depth,
+                        double shift, std::mt19937* rng) {
+  const double angle = angle_deg * kPi / 180.0;
+  const Vec3 tb(std::cos(angle), std::sin(angle), 0.0);
+  const Vec3 centre(shift, 0.0, 2.0 * section.b() - depth);
+  Pair pair;
+  pair.a = straight_element(-Vec3::UnitX(), Vec3::UnitX(), Vec3::UnitY(), 0.0, section);
+  pair.b = straight_element(centre - tb, centre + tb, Vec3::UnitZ().cross(tb), 0.0, section);
+  if (rng != nullptr) {
+    for (ElementSurfaceNodes* e : {&pair.a, &pair.b}) {
+      for (int i = 0; i < 2; ++i) {
+        e->position[i] += random_vector(*rng, 0.002);
+        e->rotation_converged[i] =
+            rotation_from_vector(random_vector(*rng, 0.03)) * e->rotation_converged[i];
+        e->alpha[i] = random_vector(*rng, 0.03);
+      }
+    }
+  }
+  return pair;
+}
+
+MsmsMultiPointOptions four_points() {
+  MsmsMultiPointOptions options;
+  options.points = 4;
+  return options;
+}
+
+TEST(MsmsMultiPointBlendTest, WeightIsOneBelowTheFullAngleZeroAboveTheOffAngle) {
+  const SuperellipseSection circle(0.05, 0.05, 2.0);
+  const MsmsMultiPointOptions options = four_points();
+  EXPECT_EQ(
+      msms_multi_point_blend(near_parallel_pair(circle, 0.0, 0.01, 0.0, nullptr).a,
+                             near_parallel_pair(circle, 0.0, 0.01, 0.0, nullptr).b, options, true)
+          .weight,
+      1.0);
+  for (double angle : {0.5, 1.9, 178.5}) {
+    const Pair pair = near_parallel_pair(circle, angle, 0.01, 0.0, nullptr);
+    EXPECT_EQ(msms_multi_point_blend(pair.a, pair.b, options, true).weight, 1.0) << angle;
+  }
+  for (double angle : {5.1, 30.0, 90.0, 174.0}) {
+    const Pair pair = near_parallel_pair(circle, angle, 0.01, 0.0, nullptr);
+    EXPECT_EQ(msms_multi_point_blend(pair.a, pair.b, options, true).weight, 0.0) << angle;
+  }
+  // Between the two, strictly decreasing in the angle; 1/2 at sin² halfway.
+  double last = 1.0;
+  for (double angle = 2.1; angle < 5.0; angle += 0.2) {
+    const Pair pair = near_parallel_pair(circle, angle, 0.01, 0.0, nullptr);
+    const double weight = msms_multi_point_blend(pair.a, pair.b, options, false).weight;
+    EXPECT_GT(weight, 0.0);
+    EXPECT_LT(weight, last) << angle;
+    last = weight;
+  }
+  const double x_half =
+      0.5 * (std::pow(std::sin(2.0 * kPi / 180.0), 2) + std::pow(std::sin(5.0 * kPi / 180.0), 2));
+  const Pair half =
+      near_parallel_pair(circle, std::asin(std::sqrt(x_half)) * 180.0 / kPi, 0.01, 0.0, nullptr);
+  EXPECT_NEAR(msms_multi_point_blend(half.a, half.b, options, false).weight, 0.5, 1e-12);
+  // Off: no ring points, whatever the angle.
+  const Pair parallel = near_parallel_pair(circle, 0.0, 0.01, 0.0, nullptr);
+  EXPECT_EQ(msms_multi_point_blend(parallel.a, parallel.b, MsmsMultiPointOptions{}, true).weight,
+            0.0);
+}
+
+TEST(MsmsMultiPointBlendTest, GradientAndHessianMatchFiniteDifferences) {
+  const SuperellipseSection circle(0.05, 0.05, 2.0);
+  const MsmsMultiPointOptions options = four_points();
+  std::mt19937 rng(5);
+  for (double angle : {2.3, 3.0, 3.7, 4.6}) {
+    const Pair pair = near_parallel_pair(circle, angle, 0.01, 0.1, &rng);
+    const MsmsBlend blend = msms_multi_point_blend(pair.a, pair.b, options, true);
+    ASSERT_TRUE(blend.blending()) << angle;
+    const Eigen::VectorXd steps = Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-6);
+    const Eigen::VectorXd fd_gradient = test_support::gradient(
+        [&](const Eigen::VectorXd& d) {
+          const Pair p = perturbed(pair, d);
+          return msms_multi_point_blend(p.a, p.b, options, false).weight;
+        },
+        steps);
+    const Eigen::MatrixXd fd_hessian = test_support::jacobian(
+        [&](const Eigen::VectorXd& d) {
+          const Pair p = perturbed(pair, d);
+          return Eigen::VectorXd(msms_multi_point_blend(p.a, p.b, options, false).gradient);
+        },
+        steps);
+    const test_support::Comparison g = test_support::compare(blend.gradient, fd_gradient);
+    const test_support::Comparison h = test_support::compare(blend.hessian, fd_hessian);
+    EXPECT_GT(g.scale, 0.0);
+    EXPECT_LT(g.error, 1e-6) << angle << ": " << g.worst;
+    EXPECT_LT(h.error, 1e-6) << angle << ": " << h.worst;
+    EXPECT_LT((blend.hessian - blend.hessian.transpose()).cwiseAbs().maxCoeff(), 1e-12 * h.scale);
+  }
+}
+
+TEST(MsmsRingPointTest, ParallelBeamsHaveTheExactGapAtEveryRing) {
+  // Parallel straight prisms, B above A: every ring of A meets B at its top, gap −depth,
+  // for circles, ellipses and near-rectangles; B shifted so that one ring lies beyond it.
+  for (const SuperellipseSection& section :
+       {SuperellipseSection(0.05, 0.05, 2.0), SuperellipseSection(0.08, 0.04, 2.0),
+        SuperellipseSection(0.06, 0.05, 8.0)}) {
+    const double depth = 0.004;
+    const Pair pair = near_parallel_pair(section, 0.0, depth, 0.6, nullptr);
+    for (int k = 0; k < 4; ++k) {
+      const double zeta = msms_ring_zeta(k, 4);
+      const MsmsLocalSolution s = solve_msms_ring_point(
+          pair.a, pair.b, zeta, msms_ring_initial_guess(pair.a, pair.b, zeta), MsmsLocalOptions{});
+      const double zeta_b = zeta - 0.6;
+      if (zeta_b < -1.0) {
+        EXPECT_EQ(s.status, LocalStatus::outside_element) << k;
+        EXPECT_FALSE(s.in_contact);
+        continue;
+      }
+      EXPECT_TRUE(s.status == LocalStatus::converged || s.status == LocalStatus::near_parallel)
+          << "ring " << k << " n " << section.n() << " status " << to_string(s.status);
+      EXPECT_TRUE(s.in_contact) << k;
+      EXPECT_NEAR(s.gap, -depth, 1e-12) << k;
+      EXPECT_NEAR(s.c[2], zeta_b, 1e-9) << k;
+      EXPECT_NEAR(s.point_a.x(), zeta, 1e-9) << k;
+    }
+  }
+}
+
+TEST(MsmsRingPointTest, SeparatedRingIsReportedButInactive) {
+  const SuperellipseSection circle(0.05, 0.05, 2.0);
+  const Pair pair = near_parallel_pair(circle, 1.0, -0.01, 0.0, nullptr);
+  const MsmsLocalSolution s = solve_msms_ring_point(
+      pair.a, pair.b, 0.25, msms_ring_initial_guess(pair.a, pair.b, 0.25), MsmsLocalOptions{});
+  EXPECT_EQ(s.status, LocalStatus::converged);
+  EXPECT_FALSE(s.in_contact);
+  // Axes 0.11 apart at the crossing of the vertical projections; at ζ_A = 0.25 B's axis is
+  // 0.25 tan(1°) aside, so the gap is √(0.11² + (0.25 tan 1°)²) − 0.1 (B's ζ_B ⟂ A's ring).
+  const double aside = 0.25 * std::sin(kPi / 180.0);
+  EXPECT_NEAR(s.gap, std::hypot(0.11, aside) - 0.1, 1e-6);
+}
+
+// The ring kernel at the pair perturbed by δ, re-solved from `start` every time.
+test_support::Evaluator ring_evaluator(const Pair& pair, double zeta,
+                                       const Eigen::Vector4d& start) {
+  return [&pair, zeta, start](const Eigen::VectorXd& delta, bool with_tangent) {
+    const Pair p = perturbed(pair, delta);
+    MsmsPairResult r;
+    msms_ring_pair_kernel(p.a, p.b, kPenalty, zeta, start, MsmsLocalOptions{}, with_tangent, r);
+    EXPECT_TRUE(r.active) << to_string(r.local.status);
+    return test_support::Evaluated{r.energy, r.residual, r.tangent};
+  };
+}
+
+TEST(MsmsRingPointTest, ResidualAndTangentMatchFiniteDifferences) {
+  std::mt19937 rng(17);
+  int checked = 0;
+  for (const SuperellipseSection& section :
+       {SuperellipseSection(0.05, 0.05, 2.0), SuperellipseSection(0.07, 0.04, 2.0),
+        SuperellipseSection(0.05, 0.06, 3.0)}) {
+    for (double angle : {0.0, 0.7, 3.0}) {
+      const Pair pair = near_parallel_pair(section, angle, 0.006, 0.1, &rng);
+      for (double zeta : {-0.25, 0.25}) {
+        MsmsPairResult base;
+        msms_ring_pair_kernel(pair.a, pair.b, kPenalty, zeta,
+                              msms_ring_initial_guess(pair.a, pair.b, zeta), MsmsLocalOptions{},
+                              true, base);
+        ASSERT_TRUE(base.active) << angle << " " << zeta << " " << to_string(base.local.status);
+        ASSERT_EQ(base.local.status, LocalStatus::converged);
+        const test_support::DerivativeErrors errors =
+            test_support::check_derivatives(ring_evaluator(pair, zeta, base.local.c),
+                                            Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-7));
+        EXPECT_LT(errors.residual, 1e-6) << angle << " " << zeta << ": " << errors.worst_residual;
+        EXPECT_LT(errors.tangent, 1e-6) << angle << " " << zeta << ": " << errors.worst;
+        EXPECT_LT(errors.asymmetry, 1e-10);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 18);
+}
+
+TEST(MsmsRingPointTest, TangentWithoutTheRingSensitivityIsWrong) {
+  // The check above can fail: dropping the H_yy⁻¹ term of (5.14) is caught.
+  std::mt19937 rng(3);
+  const SuperellipseSection section(0.05, 0.05, 2.0);
+  const Pair pair = near_parallel_pair(section, 0.7, 0.006, 0.1, &rng);
+  MsmsPairResult base;
+  msms_ring_pair_kernel(pair.a, pair.b, kPenalty, 0.25,
+                        msms_ring_initial_guess(pair.a, pair.b, 0.25), MsmsLocalOptions{}, true,
+                        base);
+  ASSERT_TRUE(base.active);
+  const test_support::Evaluator exact = ring_evaluator(pair, 0.25, base.local.c);
+  const test_support::Evaluator crippled = [&](const Eigen::VectorXd& delta, bool with_tangent) {
+    test_support::Evaluated e = exact(delta, with_tangent);
+    if (with_tangent) {
+      // The rigid part only: remove the rotational blocks' coupling through the point.
+      e.tangent.block<3, 3>(0, 12).setZero();
+      e.tangent.block<3, 3>(12, 0).setZero();
+    }
+    return e;
+  };
+  const test_support::DerivativeErrors errors =
+      test_support::check_derivatives(crippled, Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-7));
+  EXPECT_GT(errors.tangent, 1e-3);
+}
+
+// The whole formulation through the contact layer (single point, ring points, blend):
+// two one-element beams crossing at small angles.
+TEST(MsmsMultiPointFormulationTest, PairEvaluationMatchesFiniteDifferencesAcrossTheBlend) {
+  for (double angle : {1.0, 3.5, 4.5}) {
+    test_support::CrossingPair pair;
+    pair.formulation = "msms";
+    pair.angle_deg = angle;
+    pair.overlap = 0.004;
+    pair.table = "multi_point = 4";
+    const test_support::PairCheck check = test_support::check_formulation_pair(pair);
+    ASSERT_FALSE(check.reports.empty()) << angle;
+    int rings = 0;
+    for (const ContactReport& report : check.reports) rings += report.point > 0 ? 1 : 0;
+    EXPECT_GE(rings, 2) << angle;
+    EXPECT_EQ(check.reports.size() - rings, angle < 2.0 ? 0u : 1u) << angle;
+    test_support::expect_matches_finite_differences(check);
+  }
+}
+
+TEST(MsmsMultiPointFormulationTest, UniformParallelPenetrationCarriesOnePointsForce) {
+  // Parallel beams (angle 0) penetrating uniformly by δ: the ring weights sum to one, so
+  // the K ring points together carry ε δ, the force of one regular point.
+  test_support::CrossingPair pair;
+  pair.formulation = "msms";
+  pair.angle_deg = 0.0;
+  pair.overlap = 0.004;
+  pair.table = "multi_point = 8";
+  const Scene scene = test_support::crossing_pair_scene(pair);
+  test_support::FormulationPairEvaluator evaluate(scene, initial_state(scene.model));
+  evaluate(Eigen::VectorXd::Zero(evaluate.dof_count()), false);
+  Vec3 total = Vec3::Zero();
+  for (const ContactReport& report : evaluate.reports()) {
+    EXPECT_GT(report.point, 0);
+    EXPECT_NEAR(report.gap, -0.004, 1e-12);
+    total += report.force_on_a;
+  }
+  // B is shifted along A (crossing_pair_scene: B's own ξ = −0.1 above A's 0.1), so one
+  // ring of eight projects beyond B's end and belongs to no pair here.
+  EXPECT_EQ(evaluate.reports().size(), 7u);
+  EXPECT_NEAR(total.z(), -kPenalty * 0.004 * 7.0 / 8.0, 1e-9 * kPenalty * 0.004);
+  EXPECT_NEAR(total.head<2>().norm(), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace bc
