@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -250,14 +251,44 @@ json make_run_record(const SuiteRun& run, const fs::path& run_dir, const RunProc
     const int substep_column = contacts.column("substep");
     const double last = substeps.empty() ? -1.0 : substeps.back();
     double force[3] = {0.0, 0.0, 0.0};
+    double force_sum = 0.0;
+    // The last sub-step's contact points per beam pair, for the extent of the contact.
+    std::map<std::pair<std::string, std::string>, std::vector<std::array<double, 3>>> points;
+    const int beam_a_column = contacts.column("beam_a");
+    const int beam_b_column = contacts.column("beam_b");
     for (std::size_t row = 0; row < contacts.rows.size(); ++row) {
       const std::optional<double> substep = contacts.number(row, substep_column);
       if (!substep) continue;
       ++count[*substep];
       if (*substep != last) continue;
-      const char* columns[3] = {"fx", "fy", "fz"};
+      const char* force_columns[3] = {"fx", "fy", "fz"};
+      const char* point_columns[3] = {"x", "y", "z"};
+      double magnitude = 0.0;
+      std::array<double, 3> point{};
       for (int k = 0; k < 3; ++k) {
-        force[k] += contacts.number(row, contacts.column(columns[k])).value_or(0.0);
+        const double f = contacts.number(row, contacts.column(force_columns[k])).value_or(0.0);
+        force[k] += f;
+        magnitude += f * f;
+        point[k] = contacts.number(row, contacts.column(point_columns[k])).value_or(0.0);
+      }
+      force_sum += std::sqrt(magnitude);
+      if (beam_a_column >= 0 && beam_b_column >= 0) {
+        const std::vector<std::string>& cells = contacts.rows[row];
+        const auto cell = [&](int column) {
+          return column < static_cast<int>(cells.size()) ? cells[column] : std::string();
+        };
+        points[{cell(beam_a_column), cell(beam_b_column)}].push_back(point);
+      }
+    }
+    // Extent: the largest distance between two contact points of one beam pair.
+    double extent = 0.0;
+    for (const auto& [beams, list] : points) {
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        for (std::size_t j = i + 1; j < list.size(); ++j) {
+          double d2 = 0.0;
+          for (int k = 0; k < 3; ++k) d2 += (list[i][k] - list[j][k]) * (list[i][k] - list[j][k]);
+          extent = std::max(extent, std::sqrt(d2));
+        }
       }
     }
     int active_max = 0;
@@ -270,7 +301,9 @@ json make_run_record(const SuiteRun& run, const fs::path& run_dir, const RunProc
         {"active_max", active_max},
         {"active_mean",
          count.empty() ? json(nullptr) : json(active_sum / static_cast<double>(count.size()))},
-        {"end_force", substeps.empty() ? json(nullptr) : json({force[0], force[1], force[2]})}};
+        {"end_force", substeps.empty() ? json(nullptr) : json({force[0], force[1], force[2]})},
+        {"end_force_sum", substeps.empty() ? json(nullptr) : json(force_sum)},
+        {"end_extent", substeps.empty() ? json(nullptr) : json(extent)}};
   } else {
     record["contacts"] = nullptr;
   }

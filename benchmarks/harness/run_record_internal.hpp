@@ -57,7 +57,8 @@ struct RunProcess {
 ///   peak_rss_kb, elapsed_s, reused}, status ("converged" | "not_converged" | "failed"),
 ///   failure (text; empty when converged), summary (summary.json as written, or null),
 ///   steps {count, iterations_median, iterations_max}, contacts {active_max, active_mean,
-///   end_force [fx, fy, fz]} (null without contact), newton_order_median,
+///   end_force [fx, fy, fz], end_force_sum (Σ |f|), end_extent (largest distance of two
+///   contact points of one beam pair)} (null without contact), newton_order_median,
 ///   analytic_force (crossing cantilevers reference), scene_references [{monitor, quantity,
 ///   value, scale, tolerance, source, computed, error, passed}], snapshots [{requested_time,
 ///   substep, time, file}].

@@ -403,6 +403,8 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
                              "active_contacts_mean",
                              "substeps_without_contact",
                              "contact_force_end",
+                             "contact_force_sum_end",
+                             "contact_extent_end",
                              "reference",
                              "error",
                              "error_kind",
@@ -495,6 +497,8 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     cell["substeps_without_contact"] = integer_cell(substeps_without_contact(records_dir / name));
     const std::optional<std::array<double, 3>> force = end_force(record);
     cell["contact_force_end"] = force ? Cell(norm(*force)) : Cell();
+    cell["contact_force_sum_end"] = number_cell(number_at(contacts, "end_force_sum"));
+    cell["contact_extent_end"] = number_cell(number_at(contacts, "end_extent"));
 
     // Errors against the reference.
     const json& compared = object_at(record, "compared_to");

@@ -606,6 +606,35 @@ TEST(BenchSuiteTest, TheAnalyticCrossingForceIsTheDocumentedOne) {
                std::invalid_argument);
 }
 
+// The record's contact measures of the last converged sub-step: the resultant, the sum of
+// the point forces' magnitudes (a distributed contact) and the contact extent (the
+// largest distance of two points of one beam pair), from a hand-written contacts.csv.
+TEST(BenchRecordTest, ContactForceSumAndExtentAreOfTheLastSubstep) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "record_contact_measures";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write_text(dir / "steps.csv", "substep,time,iterations\n1,0.5,3\n2,1,4\n");
+  write_text(dir / "contacts.csv",
+             "substep,time,beam_a,element_a,beam_b,element_b,fx,fy,fz,x,y,z\n"
+             "1,0.5,A,0,B,0,0,0,-9,0,0,0\n"
+             "2,1,A,0,B,0,0,3,-4,0.1,0,0\n"
+             "2,1,A,1,B,1,0,-3,-4,0.4,0.4,0\n"
+             "2,1,A,2,C,0,0,0,2,2.0,0,0\n");
+  SuiteRun run;
+  run.name = "measures";
+  RunProcess process;
+  process.exit_code = 1;
+  const nlohmann::json record = make_run_record(run, dir, process);
+  const nlohmann::json& contacts = record.at("contacts");
+  EXPECT_EQ(contacts.at("active_max").get<int>(), 3);
+  EXPECT_NEAR(contacts.at("end_force")[1].get<double>(), 0.0, 1e-15);
+  EXPECT_NEAR(contacts.at("end_force")[2].get<double>(), -6.0, 1e-15);
+  EXPECT_NEAR(contacts.at("end_force_sum").get<double>(), 5.0 + 5.0 + 2.0, 1e-12);
+  // A–B: (0.1, 0, 0) to (0.4, 0.4, 0), 0.5 apart; A–C has one point; 2.0 across pairs
+  // does not count.
+  EXPECT_NEAR(contacts.at("end_extent").get<double>(), 0.5, 1e-12);
+}
+
 TEST(BenchSuiteTest, EveryShippedSuiteReadsAndExpands) {
   const fs::path data = kSource / "benchmarks";
   std::map<std::string, std::size_t> counts;

@@ -442,6 +442,100 @@ def sliding_scenes():
 
 
 # ---------------------------------------------------------------------------
+# Two beams twisted around each other (twisted_pair/): near-parallel contact along the
+# whole length whose angle grows with the twist.
+
+
+def twisted_pair_scene(*, twist_deg, steps):
+    radius = 0.02
+    length = 1.0
+    elements = 10
+    gap = 1e-4
+    rho = radius + 0.5 * gap  # distance of each axis from the pair's axis (global x)
+    penalty = 1e7
+    line_penalty = penalty / (length / elements)
+    step_deg = twist_deg / steps
+    # Relative angle of the two chords at the end: each axis a helix of pitch angle
+    # atan(rho phi / L) (an estimate: the contact pushes the axes apart).
+    relative = 2.0 * math.degrees(math.atan(rho * math.radians(twist_deg) / length))
+    name = f"twisted_pair_{angle_tag(twist_deg)}"
+    description = (f"Two parallel beams clamped side by side, their far ends turned together by "
+                   f"{twist_deg:g} degrees about the pair's axis")
+    lines = [
+        f"Stress scene (docs/scenes.md §3, beams twisted around each other): {description}.",
+        "",
+        f"Beams A and B of length {num(length)} along x, their axes at y = -{num(rho)} (A) and",
+        f"+{num(rho)} (B), circular r = {num(radius)} (steel), {elements} quadratic elements each,",
+        f"initial gap {num(gap)}. Both start nodes clamped; both end nodes driven: in each",
+        f"of {steps} steps they are turned by {num(step_deg)} degrees about the global x axis, position",
+        "(a chord of the circle of radius rho; the end of every step lies on it) and",
+        "rotation together. Without contact the two chords would cross in the middle: the",
+        "contact holds them apart along their length, at an angle between the chords that",
+        f"grows with the twist (an estimate: {relative:.1f} degrees at the end), through the",
+        "multi-point MS-MS blend (2 to 5 degrees by default). Penalties of one force scale:",
+        f"eps = {num(penalty)} N/m per point (MS-MS, point-to-point), line penalty eps / L_e =",
+        f"{num(line_penalty)} N/m^2 (line-to-line, all-angle). No closed form: the formulations",
+        "are compared with each other (total normal force, contact extent, Newton).",
+    ]
+    text = header(lines)
+    text += f'[scene]\nname = "{name}"\ndescription = "{description}"\n\n'
+    text += MATERIAL + "\n" + section_block("circle_r0.02", radius, radius, 2.0) + "\n"
+    text += beam_block("A", (0.0, -rho, 0.0), (length, -rho, 0.0), elements, "quadratic",
+                       "circle_r0.02") + "\n"
+    text += beam_block("B", (0.0, rho, 0.0), (length, rho, 0.0), elements, "quadratic",
+                       "circle_r0.02") + "\n"
+    for node, driven in (("A.start", False), ("B.start", False), ("A.end", True),
+                         ("B.end", True)):
+        text += support_block(node, driven) + "\n"
+    text += "[solver]\nmax_iterations = 25\n\n"
+    for k in range(steps):
+        before = math.radians(k * step_deg)
+        after = math.radians((k + 1) * step_deg)
+        text += f"""[[step]]
+name = "twist_{k + 1}"
+end_time = {num(k + 1.0)}
+substeps = 1
+adaptive = true
+max_bisections = 6
+
+"""
+        for node, phase in (("A.end", math.pi), ("B.end", 0.0)):
+            move = (0.0, rho * (math.cos(phase + after) - math.cos(phase + before)),
+                    rho * (math.sin(phase + after) - math.sin(phase + before)))
+            text += f"""  [[step.motion]]
+  node = "{node}"
+  displacement = {vec(move)}
+  rotation_axis = [1.0, 0.0, 0.0]
+  rotation_angle_deg = {num(step_deg)}
+
+"""
+    text += f"""[contact]
+formulation = "msms"
+penalty = {num(penalty)}
+penalty_rule = "eps per point; the line penalties below are eps / L_e, one force scale"
+
+[contact.line_to_line]
+penalty = {num(line_penalty)}
+
+[contact.all_angle]
+line_penalty = {num(line_penalty)}
+
+[output]
+vtk = false
+"""
+    return text
+
+
+def twisted_pair_scenes():
+    scenes = []
+    for twist, steps in ((90.0, 12), (180.0, 24)):
+        path = STRESS / "twisted_pair" / f"twist_{angle_tag(twist)}.toml"
+        write(path, twisted_pair_scene(twist_deg=twist, steps=steps))
+        scenes.append((path, False))
+    return scenes
+
+
+# ---------------------------------------------------------------------------
 # Alternating contact: the paper's cases 2 and 3 with other sub-step counts.
 
 
@@ -488,7 +582,8 @@ verify = true
 [[runs]]
 scenes = ["stress/sliding_across_elements.toml", "stress/thin_beams_pass_through.toml",
 """
-    groups = ["crossing_angle", "flat_faces", "sliding", "alternating", "slenderness", "penalty"]
+    groups = ["crossing_angle", "flat_faces", "sliding", "alternating", "slenderness", "penalty",
+              "twisted_pair"]
     text += ",\n".join(f'          "stress/{g}/*.toml"' for g in groups) + "]\n"
     text += 'formulations = ["all"]\n'
     text += (
@@ -525,6 +620,7 @@ def main():
     scenes += alternating_scenes()
     scenes += slenderness_scenes()
     scenes += penalty_scenes()
+    scenes += twisted_pair_scenes()
     suite(scenes)
     if CHECK:
         if STALE:
