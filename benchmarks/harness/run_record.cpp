@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <system_error>
@@ -291,6 +292,43 @@ json make_run_record(const SuiteRun& run, const fs::path& run_dir, const RunProc
         }
       }
     }
+    // Roughness of the resultant's history in the scene's last load step (the drag of a
+    // sliding scene, after the press that made the contact): max_k |F_k − (F_{k−1} +
+    // F_{k+1})/2| over three consecutive converged sub-steps that all have contact,
+    // relative to the mean |F| over that step's sub-steps with contact.
+    double last_step_start = -std::numeric_limits<double>::infinity();
+    if (run.scene_model && run.scene_model->model.steps.size() >= 2) {
+      const std::vector<LoadStep>& load_steps = run.scene_model->model.steps;
+      last_step_start = load_steps[load_steps.size() - 2].end_time;
+    }
+    std::map<double, std::array<double, 3>> resultant;
+    const int fx_column = contacts.column("fx");
+    const int time_column = contacts.column("time");
+    for (std::size_t row = 0; row < contacts.rows.size(); ++row) {
+      const std::optional<double> substep = contacts.number(row, substep_column);
+      if (!substep) continue;
+      if (!(contacts.number(row, time_column).value_or(last_step_start) > last_step_start)) {
+        continue;
+      }
+      std::array<double, 3>& f = resultant[*substep];
+      for (int k = 0; k < 3; ++k) f[k] += contacts.number(row, fx_column + k).value_or(0.0);
+    }
+    std::vector<double> magnitudes;
+    std::vector<double> order;
+    for (const auto& [substep, f] : resultant) {
+      magnitudes.push_back(std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
+      order.push_back(substep);
+    }
+    double roughness_max = 0.0;
+    double magnitude_sum = 0.0;
+    for (const double m : magnitudes) magnitude_sum += m;
+    for (std::size_t k = 1; k + 1 < magnitudes.size(); ++k) {
+      if (order[k - 1] + 1.0 != order[k] || order[k] + 1.0 != order[k + 1]) continue;
+      roughness_max = std::max(
+          roughness_max, std::abs(magnitudes[k] - 0.5 * (magnitudes[k - 1] + magnitudes[k + 1])));
+    }
+    const double magnitude_mean =
+        magnitudes.empty() ? 0.0 : magnitude_sum / static_cast<double>(magnitudes.size());
     int active_max = 0;
     double active_sum = 0.0;
     for (const auto& [substep, n] : count) {
@@ -303,7 +341,10 @@ json make_run_record(const SuiteRun& run, const fs::path& run_dir, const RunProc
          count.empty() ? json(nullptr) : json(active_sum / static_cast<double>(count.size()))},
         {"end_force", substeps.empty() ? json(nullptr) : json({force[0], force[1], force[2]})},
         {"end_force_sum", substeps.empty() ? json(nullptr) : json(force_sum)},
-        {"end_extent", substeps.empty() ? json(nullptr) : json(extent)}};
+        {"end_extent", substeps.empty() ? json(nullptr) : json(extent)},
+        {"force_roughness", magnitude_mean > 0.0 && magnitudes.size() >= 3
+                                ? json(roughness_max / magnitude_mean)
+                                : json(nullptr)}};
   } else {
     record["contacts"] = nullptr;
   }

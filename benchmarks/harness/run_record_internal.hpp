@@ -58,7 +58,10 @@ struct RunProcess {
 ///   failure (text; empty when converged), summary (summary.json as written, or null),
 ///   steps {count, iterations_median, iterations_max}, contacts {active_max, active_mean,
 ///   end_force [fx, fy, fz], end_force_sum (Σ |f|), end_extent (largest distance of two
-///   contact points of one beam pair)} (null without contact), newton_order_median,
+///   contact points of one beam pair), force_roughness (largest second difference of the
+///   resultant's magnitude over consecutive sub-steps of the last load step, relative to
+///   its mean there)} (null without
+///   contact), newton_order_median,
 ///   analytic_force (crossing cantilevers reference), scene_references [{monitor, quantity,
 ///   value, scale, tolerance, source, computed, error, passed}], snapshots [{requested_time,
 ///   substep, time, file}].

@@ -89,6 +89,8 @@ RunOutcome run_scene(Scene scene, const RunOptions& options) {
   if (contact) recorder.set_contact_settings(contact->settings_used());
   const bool verify = options.verify && contact != nullptr;
   const bool msms = scene.contact.formulation == "msms";
+  CertificateSettings certificate_settings;
+  if (msms) certificate_settings.surface = msms_surface_of(scene.contact);
   if (verify) recorder.enable_verification();
   if (!options.snapshot_times.empty()) recorder.set_snapshot_times(options.snapshot_times);
   ProgressLine progress(scene.name, options.progress);
@@ -114,7 +116,8 @@ RunOutcome run_scene(Scene scene, const RunOptions& options) {
     certificates.reserve(reports.size());
     for (const ContactReport& report : reports) {
       if (msms) {
-        certificates.push_back(certify_msms_contact(scene.model, state, report));
+        certificates.push_back(
+            certify_msms_contact(scene.model, state, report, certificate_settings));
       } else {
         ContactCertificate skipped;
         skipped.skipped_reason = "not MS-MS";

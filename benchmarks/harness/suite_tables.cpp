@@ -405,6 +405,7 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
                              "contact_force_end",
                              "contact_force_sum_end",
                              "contact_extent_end",
+                             "contact_force_roughness",
                              "reference",
                              "error",
                              "error_kind",
@@ -499,6 +500,7 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     cell["contact_force_end"] = force ? Cell(norm(*force)) : Cell();
     cell["contact_force_sum_end"] = number_cell(number_at(contacts, "end_force_sum"));
     cell["contact_extent_end"] = number_cell(number_at(contacts, "end_extent"));
+    cell["contact_force_roughness"] = number_cell(number_at(contacts, "force_roughness"));
 
     // Errors against the reference.
     const json& compared = object_at(record, "compared_to");

@@ -4,6 +4,11 @@
 // Only the two end nodes of the element are used (also for 3-node elements), (3.6):
 //   N1 = (1 − ζ)/2,  N2 = (1 + ζ)/2,  R_i = Q(α_i) Q⁰_i   (current node rotations)
 //   Γ(ζ, θ) = N1 x_1 + N2 x_2 + (N1 R_1 + N2 R_2) c(θ)
+// or, with hermite_length L > 0 (the smooth option, (3.13)–(3.15)), a cubic Hermite axis
+// whose end tangents are the nodes' directors d_i = R_i e3, so that the axis is tangent-
+// continuous across element ends (the nodes' rotations are shared):
+//   Γ(ζ, θ) = Σ_i [ H_i x_i + R_i (N_i c(θ) + L T_i e3) ]
+// with H_1 = h00(s), H_2 = h01(s), T_1 = h10(s), T_2 = h11(s), s = (1 + ζ)/2.
 // with the superelliptical section boundary c(θ) (beams/superellipse_section.hpp).
 // The rotation tensors, not the rotation vectors, are interpolated, so the
 // interpolated Q(ζ) is not orthogonal between the nodes.
@@ -11,11 +16,12 @@
 // Element DOFs d_e = [u_1, α_1, u_2, α_2] (12): u_i the displacement increment
 // (x_i = x⁰_i + u_i), α_i the incremental Rodrigues vector of node i. Provided:
 //   * Γ, Γ,ζ, Γ,θ and the second convective derivatives Γ,ζθ, Γ,θθ (Γ,ζζ = 0), (3.7);
-//   * ∂Γ/∂d_e (3×12), (3.9):  u_i block N_i I,  α_i block N_i ∂(Q(α_i) v_i)/∂α_i with
-//     v_i = Q⁰_i c(θ), i.e. −N_i skew(R_i c) Ξ(α_i) (the rotated_vector_jacobian
-//     formula, evaluated with R_i and Ξ(α_i) cached at construction);
+//   * ∂Γ/∂d_e (3×12), (3.9):  u_i block N_i I,  α_i block ∂(Q(α_i) v_i)/∂α_i with
+//     v_i = Q⁰_i N_i c(θ), i.e. −skew(Q(α_i) v_i) Ξ(α_i) (the rotated_vector_jacobian
+//     formula, evaluated with R_i and Ξ(α_i) cached at construction); for the Hermite
+//     axis H_i I and v_i = Q⁰_i (N_i c(θ) + L T_i e3), (3.14);
 //   * ∂²(w·Γ)/∂d_e² (12×12) for a fixed vector w, (3.10): only the α_i α_i blocks,
-//     N_i rotated_vector_hessian(α_i, v_i, w);
+//     rotated_vector_hessian(α_i, v_i, w);
 //   * ∂²(w·Γ)/∂c∂d_e (2×12), rows ζ and θ, (3.11): row ζ = wᵀ ∂(∂Γ/∂d_e)/∂ζ
 //     (N_i' = ∓½), row θ = wᵀ ∂Γ/∂d_e with c(θ) replaced by c'(θ);
 //   * the outward unit normal (Γ,θ × Γ,ζ)/|Γ,θ × Γ,ζ| (3.8): outward from the axis
@@ -39,6 +45,9 @@ struct ElementSurfaceNodes {
   std::array<Mat3, 2> rotation_converged;  ///< Q⁰ of end nodes 1, 2 (section frame → global)
   std::array<Vec3, 2> alpha;               ///< incremental Rodrigues vectors α of end nodes 1, 2
   const SuperellipseSection* section = nullptr;  ///< not owned, must outlive the surface
+  /// L of the Hermite axis (3.13) [m], a constant (the reference length of the element's
+  /// chord); 0: the chord axis (3.6), the paper's surface.
+  double hermite_length = 0.0;
 };
 
 using Matrix3x12 = Eigen::Matrix<double, 3, 12>;
@@ -54,7 +63,8 @@ struct SurfacePoint {
   Vec3 d_zeta;           ///< Γ,ζ [m]
   Vec3 d_theta;          ///< Γ,θ [m]
   Vec3 d_zeta_theta;     ///< Γ,ζθ [m]
-  Vec3 d_theta_theta;    ///< Γ,θθ [m]   (Γ,ζζ = 0 identically)
+  Vec3 d_theta_theta;    ///< Γ,θθ [m]
+  Vec3 d_zeta_zeta;      ///< Γ,ζζ [m]   (0 for the chord axis)
   Vec3 axis_point;       ///< x(ζ) = N1 x_1 + N2 x_2 [m]
 };
 
@@ -73,8 +83,10 @@ class BeamSurface {
   const Mat3& xi(int node) const { return xi_[node]; }
   /// Interpolated frame Q(ζ) = N1 R_1 + N2 R_2 (not orthogonal in general).
   Mat3 interpolated_frame(double zeta) const;
-  /// Axis point x(ζ) = N1 x_1 + N2 x_2 [m].
+  /// Axis point x(ζ) [m]: N1 x_1 + N2 x_2 (3.6), or the Hermite axis (3.13).
   Vec3 axis_point(double zeta) const;
+  /// dx/dζ [m].
+  Vec3 axis_tangent(double zeta) const;
 
   /// Γ only [m].
   Vec3 position(double zeta, double theta) const;
@@ -98,6 +110,11 @@ class BeamSurface {
   Matrix2x12 contracted_mixed_hessian(const SurfacePoint& point, const Vec3& w) const;
 
  private:
+  /// Σ_i (position_weights[i] x_i + director_weights[i] R_i e3): the axis and its
+  /// ζ-derivatives from the weights of (3.13).
+  Vec3 axis_combination(const double (&position_weights)[2],
+                        const double (&director_weights)[2]) const;
+
   ElementSurfaceNodes nodes_;
   std::array<Mat3, 2> rotation_;
   std::array<Mat3, 2> xi_;

@@ -9,8 +9,8 @@
 
 namespace bc {
 
-ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& state,
-                                          int element) {
+ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& state, int element,
+                                          MsmsSurface surface) {
   const Element& e = model.elements[element];
   ElementSurfaceNodes nodes;
   for (int end = 0; end < 2; ++end) {
@@ -20,6 +20,11 @@ ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& 
     nodes.alpha[end] = state.rodrigues_increment(node);
   }
   nodes.section = &model.section_of(e);
+  if (surface == MsmsSurface::hermite) {
+    nodes.hermite_length =
+        (model.nodes[e.nodes[1]].reference_position - model.nodes[e.nodes[0]].reference_position)
+            .norm();
+  }
   return nodes;
 }
 
@@ -42,6 +47,9 @@ MsmsSettings read_msms_settings(const Model&, const ContactSettings& settings,
       "multi_point_full_angle", msms.multi_point.full_angle_deg, 0.0, 45.0, false, true);
   msms.multi_point.off_angle_deg = reader.number_in(
       "multi_point_off_angle", msms.multi_point.off_angle_deg, 0.0, 45.0, true, false);
+  msms.surface = reader.choice("surface", "chord", {"chord", "hermite"}) == "hermite"
+                     ? MsmsSurface::hermite
+                     : MsmsSurface::chord;
   if (!(msms.multi_point.off_angle_deg > msms.multi_point.full_angle_deg)) {
     reader.fail("multi_point_off_angle",
                 "expected an angle [deg] larger than multi_point_full_angle (" +
@@ -91,8 +99,10 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
                                 const CandidatePair& pair,
                                 const std::vector<ContactPointHistory>& previous, bool with_tangent,
                                 PairEvaluation& out) {
-  const ElementSurfaceNodes a = element_surface_nodes(model, state, pair.element_a);
-  const ElementSurfaceNodes b = element_surface_nodes(model, state, pair.element_b);
+  const ElementSurfaceNodes a =
+      element_surface_nodes(model, state, pair.element_a, settings_.surface);
+  const ElementSurfaceNodes b =
+      element_surface_nodes(model, state, pair.element_b, settings_.surface);
   out.dof_count = 24;
   end_node_dofs(model, pair.element_a, out.dofs, 0);
   end_node_dofs(model, pair.element_b, out.dofs, 12);
@@ -234,6 +244,15 @@ std::optional<ContactPointHistory> MsmsContact::transfer_history(const ContactPo
   return moved;
 }
 
+MsmsSurface msms_surface_of(const ContactSettings& settings) {
+  static const FormulationTable empty;
+  const auto table = settings.tables.find("msms");
+  const SettingsReader reader(table == settings.tables.end() ? empty : table->second,
+                              "contact.msms", msms_formulation_entry().setting_keys);
+  return reader.choice("surface", "chord", {"chord", "hermite"}) == "hermite" ? MsmsSurface::hermite
+                                                                              : MsmsSurface::chord;
+}
+
 FormulationEntry msms_formulation_entry() {
   FormulationEntry entry;
   entry.name = "msms";
@@ -254,7 +273,8 @@ FormulationEntry msms_formulation_entry() {
                         "global_evaluations",
                         "multi_point",
                         "multi_point_full_angle",
-                        "multi_point_off_angle"};
+                        "multi_point_off_angle",
+                        "surface"};
   bind_formulation<MsmsContact>(entry, &read_msms_settings);
   return entry;
 }

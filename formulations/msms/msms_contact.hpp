@@ -28,8 +28,13 @@
 
 namespace bc {
 
-/// The two end nodes of a model element as the contact surface sees them.
-ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& state, int element);
+/// The element surface: the paper's chord axis (3.6), or the Hermite axis (3.13).
+enum class MsmsSurface { chord, hermite };
+
+/// The two end nodes of a model element as the contact surface sees them; for the Hermite
+/// axis with L = the reference length of the element's chord.
+ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& state, int element,
+                                          MsmsSurface surface = MsmsSurface::chord);
 
 /// How far beyond an element end (in ζ) a contact point is still reported (ζ_pn of (6.5)).
 inline constexpr double kPossibleNeighbourZeta = 0.1;
@@ -39,11 +44,12 @@ struct MsmsSettings {
   PenaltyChoice penalty;  ///< ε [N/m]: [contact.msms] penalty, else [contact] penalty
   MsmsLocalOptions local;
   MsmsMultiPointOptions multi_point;
+  MsmsSurface surface = MsmsSurface::chord;  ///< [contact.msms] surface
 };
 
 /// Read [contact.msms] (keys: penalty, local_tolerance, local_max_iterations,
 /// global_fallback, global_evaluations, multi_point, multi_point_full_angle,
-/// multi_point_off_angle).
+/// multi_point_off_angle, surface).
 MsmsSettings read_msms_settings(const Model& model, const ContactSettings& settings,
                                 const SettingsReader& reader);
 
@@ -81,6 +87,9 @@ class MsmsContact final : public ElementPairContact {
   long global_searches_ = 0;
   long global_search_recoveries_ = 0;
 };
+
+/// The surface a scene's MS-MS contact uses ([contact.msms] surface; chord if absent).
+MsmsSurface msms_surface_of(const ContactSettings& settings);
 
 /// The registry entry of MS-MS (formulations/registry.cpp).
 FormulationEntry msms_formulation_entry();

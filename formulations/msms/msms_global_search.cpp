@@ -52,7 +52,7 @@ SurfaceProjection project_on_surface(const BeamSurface& surface, const Vec3& p, 
   for (int it = 0; it < kPlaneIterations; ++it) {
     const Eigen::PartialPivLU<Mat3> lu(surface.interpolated_frame(zeta));
     y = lu.solve(p - surface.axis_point(zeta));
-    const Vec3 dy = -lu.solve(frame_slope * y + half);
+    const Vec3 dy = -lu.solve(frame_slope * y + surface.axis_tangent(zeta));
     if (std::abs(y[2]) <= 1e-14 * half.norm()) {
       plane_found = true;
       break;

@@ -484,7 +484,9 @@ MsmsLocalEvaluation internal::evaluate_msms_local(const BeamSurface& a, const Be
   const double b_zt = ev.g.dot(ev.b.d_zeta_theta);
   ev.hessian(0, 1) += a_zt;
   ev.hessian(1, 0) += a_zt;
+  ev.hessian(0, 0) += ev.g.dot(ev.a.d_zeta_zeta);
   ev.hessian(1, 1) += ev.g.dot(ev.a.d_theta_theta);
+  ev.hessian(2, 2) -= ev.g.dot(ev.b.d_zeta_zeta);
   ev.hessian(2, 3) -= b_zt;
   ev.hessian(3, 2) -= b_zt;
   ev.hessian(3, 3) -= ev.g.dot(ev.b.d_theta_theta);
@@ -501,17 +503,18 @@ void internal::msms_normal_alignment_system(const BeamSurface& a, const BeamSurf
   const double m_norm = m.norm();
   const Vec3 n = m / m_norm;
   const Mat3 projector = (Mat3::Identity() - n * n.transpose()) / m_norm;
-  const Vec3 dn_dzeta = projector * pb.d_zeta_theta.cross(pb.d_zeta);
+  const Vec3 dn_dzeta =
+      projector * (pb.d_zeta_theta.cross(pb.d_zeta) + pb.d_theta.cross(pb.d_zeta_zeta));
   const Vec3 dn_dtheta =
       projector * (pb.d_theta_theta.cross(pb.d_zeta) + pb.d_theta.cross(pb.d_zeta_theta));
 
   residual << pa.d_zeta.dot(n), pa.d_theta.dot(n), g.dot(pb.d_zeta), g.dot(pb.d_theta);
-  jacobian << 0.0, pa.d_zeta_theta.dot(n), pa.d_zeta.dot(dn_dzeta), pa.d_zeta.dot(dn_dtheta),
-      pa.d_zeta_theta.dot(n), pa.d_theta_theta.dot(n), pa.d_theta.dot(dn_dzeta),
-      pa.d_theta.dot(dn_dtheta), pa.d_zeta.dot(pb.d_zeta), pa.d_theta.dot(pb.d_zeta),
-      -pb.d_zeta.squaredNorm(), -pb.d_theta.dot(pb.d_zeta) + g.dot(pb.d_zeta_theta),
-      pa.d_zeta.dot(pb.d_theta), pa.d_theta.dot(pb.d_theta),
-      -pb.d_zeta.dot(pb.d_theta) + g.dot(pb.d_zeta_theta),
+  jacobian << pa.d_zeta_zeta.dot(n), pa.d_zeta_theta.dot(n), pa.d_zeta.dot(dn_dzeta),
+      pa.d_zeta.dot(dn_dtheta), pa.d_zeta_theta.dot(n), pa.d_theta_theta.dot(n),
+      pa.d_theta.dot(dn_dzeta), pa.d_theta.dot(dn_dtheta), pa.d_zeta.dot(pb.d_zeta),
+      pa.d_theta.dot(pb.d_zeta), -pb.d_zeta.squaredNorm() + g.dot(pb.d_zeta_zeta),
+      -pb.d_theta.dot(pb.d_zeta) + g.dot(pb.d_zeta_theta), pa.d_zeta.dot(pb.d_theta),
+      pa.d_theta.dot(pb.d_theta), -pb.d_zeta.dot(pb.d_theta) + g.dot(pb.d_zeta_theta),
       -pb.d_theta.squaredNorm() + g.dot(pb.d_theta_theta);
 }
 

@@ -30,7 +30,8 @@ struct ElementGeometry {
 };
 
 ElementGeometry element_geometry(const Model& model, const ModelState& state, int beam,
-                                 int element_in_beam, double straight_tolerance) {
+                                 int element_in_beam, double straight_tolerance,
+                                 MsmsSurface surface) {
   if (beam < 0 || beam >= static_cast<int>(model.beams.size()) || element_in_beam < 0 ||
       element_in_beam >= static_cast<int>(model.beams[beam].elements.size())) {
     throw std::invalid_argument("certify_msms_contact: no element " +
@@ -38,7 +39,7 @@ ElementGeometry element_geometry(const Model& model, const ModelState& state, in
                                 std::to_string(beam));
   }
   const int element = model.beams[beam].elements[element_in_beam];
-  ElementGeometry geometry{BeamSurface(element_surface_nodes(model, state, element))};
+  ElementGeometry geometry{BeamSurface(element_surface_nodes(model, state, element, surface))};
   const Vec3 start = geometry.surface.axis_point(-1.0);
   const Vec3 end = geometry.surface.axis_point(1.0);
   geometry.length = (end - start).norm();
@@ -52,7 +53,12 @@ ElementGeometry element_geometry(const Model& model, const ModelState& state, in
   }
   const double rotation_difference =
       (geometry.surface.rotation(1) - geometry.surface.rotation(0)).norm();
-  geometry.straight = on_chord && rotation_difference <= straight_tolerance;
+  // The Hermite axis (3.13) is straight only if the directors lie along the chord too.
+  const bool axis_on_chord =
+      surface == MsmsSurface::chord ||
+      (on_chord && (geometry.surface.rotation(0).col(2) - (end - start) / geometry.length).norm() <=
+                       straight_tolerance);
+  geometry.straight = on_chord && axis_on_chord && rotation_difference <= straight_tolerance;
   return geometry;
 }
 
@@ -248,10 +254,10 @@ double tessellation_error_bound(const SuperellipseSection& section, const Mat3& 
 ContactCertificate certify_msms_contact(const Model& model, const ModelState& state,
                                         const ContactReport& report,
                                         const CertificateSettings& settings) {
-  const ElementGeometry a =
-      element_geometry(model, state, report.beam_a, report.element_a, settings.straight_tolerance);
-  const ElementGeometry b =
-      element_geometry(model, state, report.beam_b, report.element_b, settings.straight_tolerance);
+  const ElementGeometry a = element_geometry(model, state, report.beam_a, report.element_a,
+                                             settings.straight_tolerance, settings.surface);
+  const ElementGeometry b = element_geometry(model, state, report.beam_b, report.element_b,
+                                             settings.straight_tolerance, settings.surface);
   ContactCertificate certificate;
   const auto skip = [&](std::string reason) {
     certificate.method = CertificateMethod::skipped;

@@ -26,6 +26,7 @@
 #include "beams/model.hpp"
 #include "beams/model_state.hpp"
 #include "formulations/contact_formulation.hpp"
+#include "formulations/msms/msms_contact.hpp"
 
 namespace bc {
 
@@ -40,6 +41,8 @@ struct CertificateSettings {
   /// Slack for the MS-MS local solve and GJK, relative to the larger section
   /// bounding radius: added to every tolerance.
   double solver_slack = 1e-8;
+  /// The element surfaces the contacts were computed on ([contact.msms] surface).
+  MsmsSurface surface = MsmsSurface::chord;
 };
 
 struct ContactCertificate {

@@ -633,6 +633,30 @@ TEST(BenchRecordTest, ContactForceSumAndExtentAreOfTheLastSubstep) {
   // A–B: (0.1, 0, 0) to (0.4, 0.4, 0), 0.5 apart; A–C has one point; 2.0 across pairs
   // does not count.
   EXPECT_NEAR(contacts.at("end_extent").get<double>(), 0.5, 1e-12);
+  // Two sub-steps: no second difference.
+  EXPECT_TRUE(contacts.at("force_roughness").is_null());
+}
+
+// force_roughness: |F| = 10, 12, 10, 10 over four sub-steps: the largest second difference
+// is |12 − 10| = 2 at sub-step 2, relative to the mean 10.5.
+TEST(BenchRecordTest, ForceRoughnessIsTheLargestSecondDifferenceOverTheMean) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "record_force_roughness";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write_text(dir / "steps.csv", "substep,time,iterations\n1,1,2\n2,2,2\n3,3,2\n4,4,2\n");
+  write_text(dir / "contacts.csv",
+             "substep,time,beam_a,element_a,beam_b,element_b,fx,fy,fz,x,y,z\n"
+             "1,1,A,0,B,0,0,0,-10,0,0,0\n"
+             "2,2,A,0,B,0,0,0,-6,0,0,0\n"
+             "2,2,A,1,B,0,0,0,-6,0.1,0,0\n"
+             "3,3,A,1,B,0,0,6,-8,0.1,0,0\n"
+             "4,4,A,1,B,0,0,0,-10,0.1,0,0\n");
+  SuiteRun run;
+  run.name = "roughness";
+  RunProcess process;
+  process.exit_code = 1;
+  const nlohmann::json record = make_run_record(run, dir, process);
+  EXPECT_NEAR(record.at("contacts").at("force_roughness").get<double>(), 2.0 / 10.5, 1e-12);
 }
 
 TEST(BenchSuiteTest, EveryShippedSuiteReadsAndExpands) {

@@ -102,6 +102,16 @@ constexpr double kStep = 1e-6;  // in ζ, θ, positions [m] and Rodrigues increm
 const Eigen::VectorXd kConvectiveSteps = Eigen::VectorXd::Constant(2, kStep);
 const Eigen::VectorXd kDofSteps = Eigen::VectorXd::Constant(12, kStep);
 
+// Differences in (ζ, θ) of one field of the evaluated point: columns ∂/∂ζ, ∂/∂θ.
+Eigen::MatrixXd convective_differences(const BeamSurface& surface, double zeta, double theta,
+                                       Vec3 SurfacePoint::*field) {
+  return test_support::jacobian(
+      [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
+        return surface.evaluate(zeta + d[0], theta + d[1]).*field;
+      },
+      kConvectiveSteps);
+}
+
 TEST_F(BeamSurfaceTest, ConvectiveDerivativesMatchFiniteDifferences) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> zeta_dist(-1.2, 1.2);
@@ -116,11 +126,7 @@ TEST_F(BeamSurfaceTest, ConvectiveDerivativesMatchFiniteDifferences) {
 
       // Differences in (ζ, θ) of Γ, Γ,ζ and Γ,θ: columns ∂/∂ζ, ∂/∂θ.
       const auto along = [&](Vec3 SurfacePoint::*field) {
-        return test_support::jacobian(
-            [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
-              return surface.evaluate(zeta + d[0], theta + d[1]).*field;
-            },
-            kConvectiveSteps);
+        return convective_differences(surface, zeta, theta, field);
       };
       const Eigen::MatrixXd position_fd = along(&SurfacePoint::position);
       const Eigen::MatrixXd d_zeta_fd = along(&SurfacePoint::d_zeta);
@@ -227,6 +233,101 @@ TEST_F(BeamSurfaceTest, ContractedMixedHessianMatchesFiniteDifferences) {
           kDofSteps);
       expect_close(analytic.row(1), fd_theta.transpose(), 1.0, "∂(w·Γ,θ)/∂d ");
     }
+  }
+}
+
+// The Hermite axis (docs/formulation.md (3.13)–(3.15)): every derivative the local
+// problem and the pair kernel use, against finite differences, on random deformed poses.
+TEST_F(BeamSurfaceTest, HermiteAxisDerivativesMatchFiniteDifferences) {
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> zeta_dist(-1.0, 1.0);
+  std::uniform_real_distribution<double> theta_dist(0.0, 2.0 * kPi);
+  int checked = 0;
+  for (const auto& section : *sections_) {
+    for (int pose = 0; pose < kPosesPerSection; ++pose) {
+      ElementSurfaceNodes nodes = random_nodes(rng, *section);
+      nodes.hermite_length = (nodes.position[1] - nodes.position[0]).norm();
+      const BeamSurface surface(nodes);
+      const double zeta = zeta_dist(rng);
+      const double theta = theta_dist(rng);
+      const Vec3 w = random_vector(rng, 1.0);
+      const SurfacePoint p = surface.evaluate(zeta, theta);
+      EXPECT_LT((p.position - surface.position(zeta, theta)).norm(), 1e-15);
+      const auto along = [&](Vec3 SurfacePoint::*field) {
+        return convective_differences(surface, zeta, theta, field);
+      };
+      const Eigen::MatrixXd position_fd = along(&SurfacePoint::position);
+      const Eigen::MatrixXd d_zeta_fd = along(&SurfacePoint::d_zeta);
+      const Eigen::MatrixXd d_theta_fd = along(&SurfacePoint::d_theta);
+      const double scale = section->a() + section->b();
+      expect_close(p.d_zeta, position_fd.col(0), scale, "Γ,ζ ");
+      expect_close(p.d_theta, position_fd.col(1), scale, "Γ,θ ");
+      expect_close(p.d_zeta_zeta, d_zeta_fd.col(0), scale, "Γ,ζζ ");
+      expect_close(p.d_zeta_theta, d_theta_fd.col(0), scale, "Γ,ζθ ");
+      expect_close(p.d_theta_theta, d_theta_fd.col(1), scale, "Γ,θθ ");
+      EXPECT_GT(p.d_zeta_zeta.norm(), 1e-4);  // the axis is curved
+      expect_close(
+          surface.axis_tangent(zeta),
+          test_support::derivative([&](double t) { return surface.axis_point(zeta + t); }, kStep),
+          1.0, "dx/dζ ");
+
+      const Eigen::MatrixXd jacobian_fd = test_support::jacobian(
+          [&](const Eigen::VectorXd& delta) -> Eigen::VectorXd {
+            return BeamSurface(perturbed(nodes, delta)).position(zeta, theta);
+          },
+          kDofSteps);
+      expect_close(surface.dof_jacobian(p), jacobian_fd, 1.0, "∂Γ/∂d ");
+      const Eigen::MatrixXd hessian_fd = test_support::jacobian(
+          [&](const Eigen::VectorXd& delta) -> Eigen::VectorXd {
+            const BeamSurface moved(perturbed(nodes, delta));
+            return moved.dof_jacobian(moved.evaluate(zeta, theta)).transpose() * w;
+          },
+          kDofSteps);
+      expect_close(surface.contracted_dof_hessian(p, w), hessian_fd, 0.1, "∂²(w·Γ)/∂d² ");
+      const Eigen::MatrixXd mixed_fd =
+          test_support::jacobian(
+              [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
+                return surface.dof_jacobian(surface.evaluate(zeta + d[0], theta + d[1]))
+                           .transpose() *
+                       w;
+              },
+              kConvectiveSteps)
+              .transpose();
+      expect_close(surface.contracted_mixed_hessian(p, w), mixed_fd, 0.1, "∂²(w·Γ)/∂c∂d ");
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, static_cast<int>(sections_->size()) * kPosesPerSection);
+}
+
+TEST_F(BeamSurfaceTest, HermiteAxisPassesThroughTheNodesAlongTheirDirectors) {
+  std::mt19937 rng(16);
+  for (const auto& section : *sections_) {
+    ElementSurfaceNodes nodes = random_nodes(rng, *section);
+    const double length = (nodes.position[1] - nodes.position[0]).norm();
+    nodes.hermite_length = length;
+    const BeamSurface surface(nodes);
+    for (int i = 0; i < 2; ++i) {
+      const double end = i == 0 ? -1.0 : 1.0;
+      EXPECT_LT((surface.axis_point(end) - nodes.position[i]).norm(), 1e-15);
+      // dx/dζ = (L/2) d_i: two elements sharing a node share the axis direction there.
+      EXPECT_LT((surface.axis_tangent(end) - 0.5 * length * surface.rotation(i).col(2)).norm(),
+                1e-14);
+    }
+  }
+  // A straight untwisted element whose directors lie along its chord: the chord axis.
+  const SuperellipseSection circle(0.05, 0.05, 2.0);
+  ElementSurfaceNodes straight;
+  straight.position = {Vec3(0.0, 0.0, 0.0), Vec3(0.0, 0.0, 2.0)};
+  straight.rotation_converged = {Mat3::Identity(), Mat3::Identity()};
+  straight.alpha = {Vec3::Zero(), Vec3::Zero()};
+  straight.section = &circle;
+  ElementSurfaceNodes hermite = straight;
+  hermite.hermite_length = 2.0;
+  const BeamSurface chord_surface(straight), hermite_surface(hermite);
+  for (double zeta : {-0.7, 0.0, 0.4}) {
+    EXPECT_LT((hermite_surface.position(zeta, 1.0) - chord_surface.position(zeta, 1.0)).norm(),
+              1e-15);
   }
 }
 

@@ -134,6 +134,30 @@ TEST_F(MsmsPairKernelTest, ResidualAndTangentMatchFiniteDifferences) {
   RecordProperty("worst_residual_and_tangent_fd_errors", summary.str());
 }
 
+// The same check on the Hermite-axis surfaces ((3.13)–(3.15): Γ,ζζ ≠ 0 enters H, the
+// alignment system and the mixed Hessians).
+TEST_F(MsmsPairKernelTest, HermiteSurfaceResidualAndTangentMatchFiniteDifferences) {
+  std::mt19937 rng(37);
+  int checked = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    Pair pair = random_penetrating_pair(rng, section(trial), section(trial + 2), 0.03);
+    for (ElementSurfaceNodes* e : {&pair.a, &pair.b}) {
+      e->hermite_length = (e->position[1] - e->position[0]).norm();
+    }
+    // The Hermite axes bow with the random director perturbations, so a few poses are
+    // no longer in contact; those are skipped (and counted).
+    const MsmsPairResult base = kernel(pair, msms_initial_guess(pair.a, pair.b), false);
+    if (!base.active) continue;
+    const test_support::DerivativeErrors errors = test_support::check_derivatives(
+        pair_evaluator(pair, base.local.c), Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-6));
+    EXPECT_LT(errors.residual, 1e-6) << "trial " << trial << ": " << errors.worst_residual;
+    EXPECT_LT(errors.tangent, 1e-6) << "trial " << trial << ": " << errors.worst;
+    EXPECT_LT(errors.asymmetry, 1e-10);
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+}
+
 TEST_F(MsmsPairKernelTest, TangentWithoutSensitivityIsWrong) {
   // The −F_dc H⁻¹ F_cd term matters: dropping it breaks the FD agreement (guards
   // against a tangent test that cannot fail).

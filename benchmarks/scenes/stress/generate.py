@@ -586,24 +586,21 @@ scenes = ["stress/sliding_across_elements.toml", "stress/thin_beams_pass_through
               "twisted_pair"]
     text += ",\n".join(f'          "stress/{g}/*.toml"' for g in groups) + "]\n"
     text += 'formulations = ["all"]\n'
-    text += (
-        "\n# MS-MS with its global fallback (docs/formulation.md (4.22)-(4.24)), off by default.\n"
-        "[[runs]]\n"
-        'scenes = ["stress/sliding_across_elements.toml", "stress/thin_beams_pass_through.toml",\n'
+    msms_blocks = (
+        (["MS-MS with its global fallback (docs/formulation.md (4.22)-(4.24)), off by default."],
+         "msms.global_fallback = true\n"),
+        (["Multi-point MS-MS for near-parallel pairs (docs/formulation.md (5.11)-(5.16)), off by",
+          "default: four ring points per pair, without and with the global fallback."],
+         "msms.multi_point = 4\nmsms.global_fallback = [false, true]\n"),
+        (["MS-MS on the smooth (Hermite-axis) surface (docs/formulation.md (3.13)-(3.15)), off by",
+          "default: the force dips at element ends of the chord surface."],
+         'msms.surface = "hermite"\n'),
     )
-    text += ",\n".join(f'          "stress/{g}/*.toml"' for g in groups) + "]\n"
-    text += 'formulations = ["msms"]\n[runs.sweep]\nmsms.global_fallback = true\n'
-    text += (
-        "\n# Multi-point MS-MS for near-parallel pairs (docs/formulation.md (5.11)-(5.16)), off by\n"
-        "# default: four ring points per pair, without and with the global fallback.\n"
-        "[[runs]]\n"
-        'scenes = ["stress/sliding_across_elements.toml", "stress/thin_beams_pass_through.toml",\n'
-    )
-    text += ",\n".join(f'          "stress/{g}/*.toml"' for g in groups) + "]\n"
-    text += (
-        'formulations = ["msms"]\n[runs.sweep]\nmsms.multi_point = 4\n'
-        "msms.global_fallback = [false, true]\n"
-    )
+    for comment, sweep in msms_blocks:
+        text += "\n" + "".join(f"# {line}\n" for line in comment) + "[[runs]]\n"
+        text += 'scenes = ["stress/sliding_across_elements.toml", "stress/thin_beams_pass_through.toml",\n'
+        text += ",\n".join(f'          "stress/{g}/*.toml"' for g in groups) + "]\n"
+        text += 'formulations = ["msms"]\n[runs.sweep]\n' + sweep
     for path, analytic in scenes:
         if not analytic:
             continue
