@@ -254,6 +254,14 @@ double tessellation_error_bound(const SuperellipseSection& section, const Mat3& 
 ContactCertificate certify_msms_contact(const Model& model, const ModelState& state,
                                         const ContactReport& report,
                                         const CertificateSettings& settings) {
+  if (report.point > 0) {
+    // A ring point of the multi-point MS-MS (5.12): its gap is that of A's section at a
+    // fixed ζ_A, not the pair's closest approach, which is what this certificate computes.
+    ContactCertificate skipped;
+    skipped.skipped_reason =
+        "ring point (its gap is at a fixed zeta_A, docs/formulation.md (5.12))";
+    return skipped;
+  }
   const ElementGeometry a = element_geometry(model, state, report.beam_a, report.element_a,
                                              settings.straight_tolerance, settings.surface);
   const ElementGeometry b = element_geometry(model, state, report.beam_b, report.element_b,

@@ -133,5 +133,19 @@ TEST(ContactCertificateTest, BeyondAnElementEndIsSkippedWithAReason) {
   EXPECT_NE(certificate.skipped_reason.find("element end"), std::string::npos);
 }
 
+// A ring point (multi-point MS-MS, point > 0) carries the gap of A's section at a fixed
+// ζ_A, not the pair's closest approach: skipped with that reason, never a disagreement,
+// while the same report as the pair's single point (point 0) is checked.
+TEST(ContactCertificateTest, RingPointsAreSkippedWithAReason) {
+  const Model model = crossing_model(0.1, 0.1, 0.21, Vec3::UnitY());
+  ContactReport report = report_at_centre(0.01, 0.1, 0.21, 0.1);
+  EXPECT_TRUE(certify_msms_contact(model, initial_state(model), report).checked());
+  report.point = 2;
+  const ContactCertificate ring = certify_msms_contact(model, initial_state(model), report);
+  EXPECT_FALSE(ring.checked());
+  EXPECT_FALSE(ring.above_tolerance());
+  EXPECT_NE(ring.skipped_reason.find("ring point"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace bc
