@@ -7,7 +7,10 @@
 #include <Eigen/SparseLU>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -192,6 +195,29 @@ double bounding_radius_of(double a, double b, double n) {
   return u * std::sqrt(major * major + minor_over_s * minor_over_s);
 }
 
+// superellipse_torsion_constant_numeric(a, b, n), solved once per process for each
+// (a, b, n): reading a scene builds its sections again (a bench expands every run of a
+// suite from its scene file), and the two sparse solves dominate that (about 10 ms in
+// Release, 0.5 s under ASan + UBSan). The value is the function's own, bit for bit; the
+// table is bounded (cleared when full) so that a fuzzer feeding random sections cannot
+// grow it without limit.
+double cached_torsion_constant_numeric(double a, double b, double n) {
+  constexpr std::size_t kMaxEntries = 256;
+  static std::mutex mutex;
+  static std::map<std::array<double, 3>, double> cache;
+  const std::array<double, 3> key{a, b, n};
+  {
+    const std::lock_guard lock(mutex);
+    const auto found = cache.find(key);
+    if (found != cache.end()) return found->second;
+  }
+  const double torsion = superellipse_torsion_constant_numeric(a, b, n);
+  const std::lock_guard lock(mutex);
+  if (cache.size() >= kMaxEntries) cache.clear();
+  cache.emplace(key, torsion);
+  return torsion;
+}
+
 }  // namespace
 
 SuperellipseSection::SuperellipseSection(double a, double b, double n, double shear_factor)
@@ -209,8 +235,7 @@ SuperellipseSection::SuperellipseSection(double a, double b, double n, double sh
   const double inertia_factor = 4.0 * g1 * g3 / (n * n * std::tgamma(1.0 + 4.0 / n));
   inertia_1_ = inertia_factor * a * b * b * b;
   inertia_2_ = inertia_factor * a * a * a * b;
-  torsion_ =
-      n == 2.0 ? ellipse_torsion_constant(a, b) : superellipse_torsion_constant_numeric(a, b, n);
+  torsion_ = n == 2.0 ? ellipse_torsion_constant(a, b) : cached_torsion_constant_numeric(a, b, n);
   bounding_radius_ = bounding_radius_of(a, b, n);
 }
 

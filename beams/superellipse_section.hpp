@@ -18,7 +18,8 @@
 //   J  = π a³ b³ / (a² + b²) for n = 2 (exact); otherwise the Saint-Venant torsion
 //        constant from a finite-difference Prandtl stress-function solve with
 //        Richardson extrapolation (superellipse_torsion_constant_numeric(); relative
-//        error ~1e-5 or better, ~10 ms, computed once in the constructor).
+//        error ~1e-5 or better, ~10 ms, computed in the constructor, once per process for
+//        each (a, b, n)).
 //   A_s1 = A_s2 = k A, shear factor k (default 1).
 #pragma once
 
