@@ -57,8 +57,8 @@ struct ContactCertificate {
 
 /// Certify one MS-MS contact. `state` is the committed state (its increments are
 /// used as well, so any state works). Ring points of the multi-point MS-MS (report.point
-/// > 0) are skipped: their gap is at a fixed ζ_A, not the pair's closest approach. Never throws for a valid report; a report
-/// naming elements outside the model throws std::invalid_argument.
+/// > 0) are skipped: their gap is at a fixed ζ_A, not the pair's closest approach. Never throws for
+/// a valid report; a report naming elements outside the model throws std::invalid_argument.
 ContactCertificate certify_msms_contact(const Model& model, const ModelState& state,
                                         const ContactReport& report,
                                         const CertificateSettings& settings = {});
