@@ -58,14 +58,11 @@ if(BEAMCONTACT_SANITIZE)
                          -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(beamcontact_flags INTERFACE -fsanitize=${sanitizers})
 endif()
-# libFuzzer: coverage instrumentation of the project's code; the fuzz target alone
-# links the fuzzer's main (tests/CMakeLists.txt).
-if(BEAMCONTACT_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "BEAMCONTACT_FUZZ=ON needs clang (-DCMAKE_CXX_COMPILER=clang++), "
-                        "found ${CMAKE_CXX_COMPILER_ID}")
-  endif()
-  target_compile_options(beamcontact_flags INTERFACE -fsanitize=fuzzer-no-link)
+# libFuzzer (BEAMCONTACT_FUZZ=ON) needs clang; the coverage instrumentation goes on the
+# harness library, which holds the scene reader, further below.
+if(BEAMCONTACT_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "BEAMCONTACT_FUZZ=ON needs clang (-DCMAKE_CXX_COMPILER=clang++), "
+                      "found ${CMAKE_CXX_COMPILER_ID}")
 endif()
 
 # Build provenance: version, build type, compiler and plot interpreter at configure
@@ -112,6 +109,23 @@ target_link_libraries(harness PUBLIC formulations PRIVATE tomlplusplus::tomlplus
                       nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_include_directories(harness PRIVATE ${BEAMCONTACT_GENERATED_DIR})
 add_dependencies(harness beamcontact_build_commit)
+# libFuzzer's coverage guidance: the scene reader's library only (instrumenting every
+# target cost an eighth of the sanitizer build's compile time and guided nothing more);
+# the fuzz target alone links the fuzzer's main (tests/CMakeLists.txt).
+if(BEAMCONTACT_FUZZ)
+  target_compile_options(harness PRIVATE -fsanitize=fuzzer-no-link)
+endif()
+
+# The standard and third-party headers most sources of a layer include, parsed once
+# per library into a precompiled header instead of once per source file (a clean
+# build spends about a third of its time parsing them). PRIVATE: nothing of it reaches
+# the installed targets. -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON turns it off.
+set(BEAMCONTACT_COMMON_HEADERS <algorithm> <array> <cmath> <limits> <numbers> <optional> <stdexcept>
+    <string> <utility> <vector> <Eigen/Dense>)
+target_precompile_headers(beams PRIVATE ${BEAMCONTACT_COMMON_HEADERS} <Eigen/Sparse>)
+target_precompile_headers(formulations PRIVATE ${BEAMCONTACT_COMMON_HEADERS})
+target_precompile_headers(harness PRIVATE ${BEAMCONTACT_COMMON_HEADERS} <filesystem> <fstream> <map>
+                          <sstream> <nlohmann/json.hpp>)
 
 add_executable(beamcontact ${PROJECT_SOURCE_DIR}/benchmarks/cli/main.cpp)
 target_link_libraries(beamcontact PRIVATE harness CLI11::CLI11 beamcontact_flags)

@@ -18,18 +18,56 @@ file(GLOB TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/sup
 add_library(beamcontact_test_support STATIC ${TEST_SUPPORT_SOURCES})
 target_link_libraries(beamcontact_test_support PUBLIC harness GTest::gtest PRIVATE ZLIB::ZLIB beamcontact_flags)
 
-file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
-foreach(test_source IN LISTS TEST_SOURCES)
-  get_filename_component(test_name ${test_source} NAME_WE)
-  add_executable(${test_name} ${test_source})
-  target_link_libraries(${test_name} PRIVATE beamcontact_test_support harness GTest::gtest_main GTest::gmock
+# Test files whose own bodies do heavy arithmetic (dense-sampling and distance oracles
+# in loops). Everywhere else a test's time is spent in the libraries.
+set(BEAMCONTACT_COMPUTE_HEAVY_TESTS convex_distance_test node_to_surface_test msms_local_problem_test
+    msms_global_search_test)
+
+# The settings every test executable shares. `optimize`: under the sanitizers only the
+# compute-heavy test files are optimized (-O1, as the libraries); the others compile
+# with -O0, which took half the compile time off that build and cost their run time
+# nothing measurable.
+function(beamcontact_test_settings target optimize)
+  target_link_libraries(${target} PRIVATE beamcontact_test_support harness GTest::gtest_main GTest::gmock
                         nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus beamcontact_flags)
-  target_compile_definitions(${test_name} PRIVATE
+  target_compile_definitions(${target} PRIVATE
     BEAMCONTACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BEAMCONTACT_BINARY_DIR="${PROJECT_BINARY_DIR}"
     BEAMCONTACT_TEST_PYTHON="${BEAMCONTACT_PYTHON}"
     BEAMCONTACT_TEST_PYTHON_HAS_JSONSCHEMA=$<BOOL:${BEAMCONTACT_PYTHON_HAS_JSONSCHEMA}>
     BEAMCONTACT_TEST_PYTHON_HAS_MESHIO=$<BOOL:${BEAMCONTACT_PYTHON_HAS_MESHIO}>)
+  if(BEAMCONTACT_SANITIZE AND NOT optimize)
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
+
+# The third-party headers of the tests, parsed once into a precompiled header instead
+# of once per test file. It holds only third-party and standard headers, so a test
+# file must still include what it uses from the project. Test files built with other
+# settings than the header (the compute-heavy ones under the sanitizers) parse their
+# headers themselves.
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp
+     CONTENT "// Owns the precompiled header that the test executables reuse.\n")
+add_library(beamcontact_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp)
+beamcontact_test_settings(beamcontact_test_pch FALSE)
+target_precompile_headers(beamcontact_test_pch PRIVATE
+  <algorithm> <array> <cmath> <cstdio> <cstdlib> <filesystem> <fstream> <functional>
+  <limits> <map> <memory> <numbers> <random> <set> <sstream> <stdexcept> <string> <vector>
+  <Eigen/Dense> <Eigen/Sparse> <gmock/gmock.h> <gtest/gtest.h> <nlohmann/json.hpp>)
+
+file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
+foreach(test_source IN LISTS TEST_SOURCES)
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  if(test_name IN_LIST BEAMCONTACT_COMPUTE_HEAVY_TESTS)
+    set(optimize TRUE)
+  else()
+    set(optimize FALSE)
+  endif()
+  beamcontact_test_settings(${test_name} ${optimize})
+  if(NOT (BEAMCONTACT_SANITIZE AND optimize))
+    target_precompile_headers(${test_name} REUSE_FROM beamcontact_test_pch)
+  endif()
   if(test_name IN_LIST BEAMCONTACT_INTEGRATION_TESTS)
     set(label integration)
   else()

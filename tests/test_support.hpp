@@ -17,9 +17,11 @@ inline std::string read_text(const std::filesystem::path& path) {
   return text.str();
 }
 
-/// Path of a scene file given relative to benchmarks/scenes/.
+/// Path of a scene file given relative to benchmarks/scenes/. The folder is one literal:
+/// with the tests' precompiled header, GCC 12 -O3 reports a false -Warray-bounds in
+/// std::string(BEAMCONTACT_SOURCE_DIR) + "/benchmarks/scenes/".
 inline std::string scene_path(const std::string& relative) {
-  return std::string(BEAMCONTACT_SOURCE_DIR) + "/benchmarks/scenes/" + relative;
+  return std::string(BEAMCONTACT_SOURCE_DIR "/benchmarks/scenes/") + relative;
 }
 
 /// `text` with every occurrence of `from` replaced by `to`.

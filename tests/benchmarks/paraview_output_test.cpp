@@ -15,6 +15,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <unistd.h>
@@ -65,6 +66,9 @@ class ParaViewOutput : public ::testing::Test {
     ascii_run_ = new fs::path(run_crossing("ascii", VtkFormat::ascii));
   }
   static void TearDownTestSuite() {
+    std::error_code ignored;
+    fs::remove_all(*binary_run_, ignored);
+    fs::remove_all(*ascii_run_, ignored);
     delete binary_run_;
     delete ascii_run_;
   }

@@ -246,11 +246,8 @@ TEST(MsmsRingPointTest, TangentWithoutTheRingSensitivityIsWrong) {
 // two one-element beams crossing at small angles.
 TEST(MsmsMultiPointFormulationTest, PairEvaluationMatchesFiniteDifferencesAcrossTheBlend) {
   for (double angle : {1.0, 3.5, 4.5}) {
-    test_support::CrossingPair pair;
-    pair.formulation = "msms";
-    pair.angle_deg = angle;
-    pair.overlap = 0.004;
-    pair.table = "multi_point = 4";
+    const test_support::CrossingPair pair{
+        .formulation = "msms", .angle_deg = angle, .overlap = 0.004, .table = "multi_point = 4"};
     const test_support::PairCheck check = test_support::check_formulation_pair(pair);
     ASSERT_FALSE(check.reports.empty()) << angle;
     int rings = 0;
