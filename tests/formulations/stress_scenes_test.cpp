@@ -201,7 +201,8 @@ TEST(StressScenesTest, PenaltyOneE12ConvergesAtTheRoundoffFloorWithTheClosedForm
 TEST(StressScenesTest, PenaltyOneE12CutShortDoesNotConverge) {
   std::string text = read_text(scene_path("stress/penalty/eps_1e12.toml"));
   text = replace_all(text, "max_iterations = 20", "max_iterations = 3");
-  text = replace_all(text, "max_bisections = 3", "max_bisections = 0");
+  ASSERT_NE(text.find("max_bisections = 10"), std::string::npos);
+  text = replace_all(text, "max_bisections = 10", "max_bisections = 0");
   const PressRun run = press(parse_scene(text, "eps_1e12_cut_short.toml"));
   EXPECT_FALSE(run.result.converged);
   EXPECT_NE(run.result.failure.find("no convergence in 3 iterations"), std::string::npos)

@@ -336,8 +336,11 @@ def penalty_scenes():
             description=f"Crossing cantilevers, circular, 90 degrees, penalty 1e{exponent} N/m",
             theta_deg=90.0, a=0.03, b=0.03, n=2.0, length=0.98, free_end=0.22, elements=30,
             gap=0.002, overlap=1e-3, penalty=penalty, substeps=4, solver=BOUNDED,
+            max_bisections=10,
             extra_header=["Penalty sweep: ε in [contact] penalty (each formulation derives its own",
-                          "line or pressure penalty from it), stated relative to k = 3 E I₁/L³ above."])
+                          "line or pressure penalty from it), stated relative to k = 3 E I₁/L³ above.",
+                          "A stiffer penalty needs smaller sub-steps, which is what bisection is for:",
+                          "this sweep bisects up to the program's default 10 times."])
         path = STRESS / "penalty" / f"eps_1e{exponent:02d}.toml"
         write(path, text)
         scenes.append((path, True))
