@@ -38,14 +38,11 @@ stage "1/3 Release build (-Werror) and every test"
 #     study in the number of slave points; the other node-to-surface tests stay;
 #   PtpLocalProblemTest.CurvedCenterlineMatchesDenseSampling (51 s): the time is
 #     the dense-sampling oracle; the other point-to-point tests stay;
-#   MsmsPoseSweepTest.EverySolveAgreesWithTheExactGapOrExplainsWhy (147 s): 30 000
-#     local solves whose outcome counts depend on the compiler's floating point; under
-#     clang -O1 one near-touching pose (1.45 deg, true penetration 2.6e-6 of l = 0.5)
-#     ended `converged` on the intersection curve, and the parallel count was 69, not
-#     65. The touch test (4.17a) now rejects such a point (its normals are anti-parallel
-#     only to ~1e-6, not to the local tolerance); the ceilings (23 parallel with the
-#     global fallback) were measured with GCC only, so the test stays out of this stage
-#     until a clang run has confirmed them.
+#   MsmsPoseSweepTest.EverySolveAgreesWithTheExactGapOrExplainsWhy (350 s): 30 000
+#     local solves, the same kernels as the MS-MS local-problem and pair-kernel tests,
+#     which stay. Run once under this stage's build (clang 14, -O1): every crossing-axes
+#     solve agreed with the exact gap, 42 of 48 fallback calls recovered, and 27 parallel
+#     solves kept the known limitation against GCC's 23 (the test's ceiling is 30).
 SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-PaperRegressionTest|PaperScreen|PaperConvergence|NtsCrossingCantileversTest.ForceReachesTheRigidLimit|PtpLocalProblemTest.CurvedCenterlineMatchesDenseSampling|MsmsPoseSweepTest.EverySolveAgreesWithTheExactGapOrExplainsWhy}"
 sanitize="${SANITIZE_BUILD_DIR:-$root/build/sanitize}"
 if [ "${SANITIZE:-1}" != 0 ]; then
