@@ -13,9 +13,9 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
 jobs="${JOBS:-$(nproc)}"
-stage_start=0
+stage_start=-1
 stage() {
-  [ "$stage_start" -eq 0 ] || echo "run_tests: stage took $((SECONDS - stage_start)) s"
+  [ "$stage_start" -lt 0 ] || echo "run_tests: stage took $((SECONDS - stage_start)) s"
   stage_start=$SECONDS
   [ $# -eq 0 ] || echo "run_tests: == $* =="
 }
