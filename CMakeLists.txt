@@ -117,9 +117,11 @@ if(BEAMCONTACT_FUZZ)
 endif()
 
 # The standard and third-party headers most sources of a layer include, parsed once
-# per library into a precompiled header instead of once per source file (a clean
-# build spends about a third of its time parsing them). PRIVATE: nothing of it reaches
-# the installed targets. -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON turns it off.
+# per library into a precompiled header instead of once per source file (about a tenth
+# off a clean Release build: GCC's time there is mostly template instantiation, which
+# stays). PRIVATE: nothing of it reaches the installed targets; the tests' header
+# (tests/CMakeLists.txt) starts from the same list. -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON
+# turns them off.
 set(BEAMCONTACT_COMMON_HEADERS <algorithm> <array> <cmath> <limits> <numbers> <optional> <stdexcept>
     <string> <utility> <vector> <Eigen/Dense>)
 target_precompile_headers(beams PRIVATE ${BEAMCONTACT_COMMON_HEADERS} <Eigen/Sparse>)

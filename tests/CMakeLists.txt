@@ -19,15 +19,15 @@ add_library(beamcontact_test_support STATIC ${TEST_SUPPORT_SOURCES})
 target_link_libraries(beamcontact_test_support PUBLIC harness GTest::gtest PRIVATE ZLIB::ZLIB beamcontact_flags)
 
 # Test files whose own bodies do heavy arithmetic (dense-sampling and distance oracles
-# in loops). Everywhere else a test's time is spent in the libraries.
+# in loops). Under the sanitizers they are optimized (-O1, as the libraries) and the
+# other test files compile with -O0: with the fuzz instrumentation's move to the harness
+# (CMakeLists.txt) that took a third off the sanitizer build, and the unoptimized
+# oracles had made these files' tests up to 7 times slower.
 set(BEAMCONTACT_COMPUTE_HEAVY_TESTS convex_distance_test node_to_surface_test msms_local_problem_test
     msms_global_search_test)
 
-# The settings every test executable shares. `optimize`: under the sanitizers only the
-# compute-heavy test files are optimized (-O1, as the libraries); the others compile
-# with -O0, which took half the compile time off that build and cost their run time
-# nothing measurable.
-function(beamcontact_test_settings target optimize)
+# The settings every test executable shares.
+function(beamcontact_test_settings target)
   target_link_libraries(${target} PRIVATE beamcontact_test_support harness GTest::gtest_main GTest::gmock
                         nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus beamcontact_flags)
   target_compile_definitions(${target} PRIVATE
@@ -36,36 +36,30 @@ function(beamcontact_test_settings target optimize)
     BEAMCONTACT_TEST_PYTHON="${BEAMCONTACT_PYTHON}"
     BEAMCONTACT_TEST_PYTHON_HAS_JSONSCHEMA=$<BOOL:${BEAMCONTACT_PYTHON_HAS_JSONSCHEMA}>
     BEAMCONTACT_TEST_PYTHON_HAS_MESHIO=$<BOOL:${BEAMCONTACT_PYTHON_HAS_MESHIO}>)
-  if(BEAMCONTACT_SANITIZE AND NOT optimize)
+  if(BEAMCONTACT_SANITIZE AND NOT target IN_LIST BEAMCONTACT_COMPUTE_HEAVY_TESTS)
     target_compile_options(${target} PRIVATE -O0)
   endif()
 endfunction()
 
 # The third-party headers of the tests, parsed once into a precompiled header instead
-# of once per test file. It holds only third-party and standard headers, so a test
-# file must still include what it uses from the project. Test files built with other
-# settings than the header (the compute-heavy ones under the sanitizers) parse their
-# headers themselves.
+# of once per test file: the libraries' common headers (CMakeLists.txt) and the test
+# frameworks'. It holds only third-party and standard headers, so a test file must
+# still include what it uses from the project. A test file built with other flags
+# than the header (a compute-heavy one under the sanitizers) parses its own.
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp
      CONTENT "// Owns the precompiled header that the test executables reuse.\n")
 add_library(beamcontact_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp)
-beamcontact_test_settings(beamcontact_test_pch FALSE)
-target_precompile_headers(beamcontact_test_pch PRIVATE
-  <algorithm> <array> <cmath> <cstdio> <cstdlib> <filesystem> <fstream> <functional>
-  <limits> <map> <memory> <numbers> <random> <set> <sstream> <stdexcept> <string> <vector>
-  <Eigen/Dense> <Eigen/Sparse> <gmock/gmock.h> <gtest/gtest.h> <nlohmann/json.hpp>)
+beamcontact_test_settings(beamcontact_test_pch)
+target_precompile_headers(beamcontact_test_pch PRIVATE ${BEAMCONTACT_COMMON_HEADERS}
+  <cstdio> <cstdlib> <filesystem> <fstream> <functional> <map> <memory> <random> <set> <sstream>
+  <Eigen/Sparse> <gmock/gmock.h> <gtest/gtest.h> <nlohmann/json.hpp>)
 
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
 foreach(test_source IN LISTS TEST_SOURCES)
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
-  if(test_name IN_LIST BEAMCONTACT_COMPUTE_HEAVY_TESTS)
-    set(optimize TRUE)
-  else()
-    set(optimize FALSE)
-  endif()
-  beamcontact_test_settings(${test_name} ${optimize})
-  if(NOT (BEAMCONTACT_SANITIZE AND optimize))
+  beamcontact_test_settings(${test_name})
+  if(NOT (BEAMCONTACT_SANITIZE AND test_name IN_LIST BEAMCONTACT_COMPUTE_HEAVY_TESTS))
     target_precompile_headers(${test_name} REUSE_FROM beamcontact_test_pch)
   endif()
   if(test_name IN_LIST BEAMCONTACT_INTEGRATION_TESTS)
