@@ -6,6 +6,7 @@
 // that a second formulation and a run with twice the sub-steps confirm.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -71,6 +72,26 @@ TEST(ScaleWeave, ScenesPassTheReaderWithNSquaredCrossingsOfThePaperGeometry) {
       EXPECT_EQ(scene.model.steps[1].loads[k].node, scene.model.steps[2].loads[k].node);
       EXPECT_EQ(scene.model.steps[1].loads[k].force, -scene.model.steps[2].loads[k].force);
     }
+    // Each warp's ux is held at its N crossings and nowhere else between its ends
+    // (the stand-in for friction, docs/scenes.md §5): N^2 supports of ux alone, each at
+    // a warp position x = 0.2 (j + 1/2) and a weft position y = (i + 1/2) / 3.
+    std::set<std::pair<int, int>> held_crossings;
+    for (const Support& support : scene.model.supports) {
+      const std::array<bool, 6> ux_only{true, false, false, false, false, false};
+      if (support.dofs != ux_only) continue;
+      EXPECT_FALSE(support.driven);
+      const Vec3 at = scene.model.nodes[support.node].reference_position;
+      const double warp = at.x() / 0.2 - 0.5, weft = at.y() * 3.0 - 0.5;
+      EXPECT_NEAR(warp, std::round(warp), 1e-9);
+      EXPECT_NEAR(weft, std::round(weft), 1e-9);
+      EXPECT_NEAR(at.z(), 0.0, 1e-12);
+      held_crossings.insert(
+          {static_cast<int>(std::lround(warp)), static_cast<int>(std::lround(weft))});
+    }
+    ASSERT_EQ(held_crossings.size(), static_cast<std::size_t>(n * n));
+    EXPECT_EQ(held_crossings.begin()->first, 0);
+    EXPECT_EQ(held_crossings.rbegin()->first, n - 1);
+    EXPECT_EQ(held_crossings.rbegin()->second, n - 1);
     const auto contact = make_contact_formulation(scene.model, scene.contact);
     EXPECT_NE(contact, nullptr);
   }

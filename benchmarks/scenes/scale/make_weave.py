@@ -89,6 +89,16 @@ def holding_forces(length: float, elements: int, phase: float) -> list[float]:
     return forces
 
 
+def crossing_nodes(n: int) -> list[int]:
+    """Warp node numbers at the N crossings, y = (i + 1/2) WEFT_SPACING.
+
+    A warp has ELEMENTS_PER_WARP_SPAN three-node elements per weft spacing, so
+    2 ELEMENTS_PER_WARP_SPAN node intervals; the crossing is the middle one's node.
+    """
+    per_span = 2 * ELEMENTS_PER_WARP_SPAN
+    return [per_span * i + per_span // 2 for i in range(n)]
+
+
 def beam_block(name, start, end, elements, section):
     """One [[beam]] table of a straight quadratic fibre, b axis vertical."""
     return [
@@ -129,7 +139,11 @@ def weave(n: int) -> str:
         f"#   warps along y, y from 0 to {fmt(warp_length)}, at x = 0.2 (j + 1/2) (spacing 0.2 m),",
         f"#     {warp_elements} three-node elements each; section a = 0.02, b = 0.005; b vertical;",
         "#   E = 1e9, nu = 0.3; supports as in the paper (weft ends clamped, warp ends hold",
-        "#     ux, uy, uz, ry, rz); penalty 2.59e5 N/m by the same Hertz rule.",
+        "#     ux, uy, uz, ry, rz), and each warp's ux held at its N crossing nodes (a",
+        "#     stand-in for the friction the frictionless contact lacks: without it the",
+        "#     warps slide sideways along the deflected wefts and the lay-down reaches a",
+        "#     limit point from N = 32 on, docs/scenes.md §5); penalty 2.59e5 N/m by the",
+        "#     same Hertz rule.",
         f"#   {n * n} crossings, {elements} elements, {n * (2 * weft_elements + 2 * warp_elements + 2)}"
         " nodes.",
         "# Steps:",
@@ -191,6 +205,9 @@ def weave(n: int) -> str:
                 "driven = true",
                 "",
             ]
+    for j in range(n):
+        for node in crossing_nodes(n):
+            out += ["[[support]]", f'node = "warp{j}.{node}"', 'dofs = ["ux"]', ""]
     out += ["[[monitor]]", 'name = "C"', f'node = "weft{twisted}.end"', ""]
     out += ["[[step]]", 'name = "open_gaps"', "end_time = 1.0", "substeps = 1", ""]
     for j in range(n):
