@@ -1,9 +1,10 @@
 // The N x N plain-weave scale scenes (benchmarks/scenes/scale/, docs/scenes.md §5):
 // the committed files are what the generator writes and pass the scene reader
-// (what `beamcontact check` runs); the N = 4 weave runs its full sequence (wave,
-// release against holding forces, lay-down, twist of C by 2 pi) to convergence
-// with every crossing in contact from the lay-down on and a twisting reaction at C
-// that a second formulation and a run with twice the sub-steps confirm.
+// (what `beamcontact check` runs) with the fibres held sideways at every crossing;
+// the N = 4 weave runs its full sequence (wave, release against holding forces,
+// lay-down, twist of C by 2 pi) to convergence with every crossing in contact from
+// the lay-down on and a twisting reaction at C that a second formulation and a run
+// with twice the sub-steps confirm.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -72,26 +73,34 @@ TEST(ScaleWeave, ScenesPassTheReaderWithNSquaredCrossingsOfThePaperGeometry) {
       EXPECT_EQ(scene.model.steps[1].loads[k].node, scene.model.steps[2].loads[k].node);
       EXPECT_EQ(scene.model.steps[1].loads[k].force, -scene.model.steps[2].loads[k].force);
     }
-    // Each warp's ux is held at its N crossings and nowhere else between its ends
-    // (the stand-in for friction, docs/scenes.md §5): N^2 supports of ux alone, each at
-    // a warp position x = 0.2 (j + 1/2) and a weft position y = (i + 1/2) / 3.
-    std::set<std::pair<int, int>> held_crossings;
-    for (const Support& support : scene.model.supports) {
-      const std::array<bool, 6> ux_only{true, false, false, false, false, false};
-      if (support.dofs != ux_only) continue;
-      EXPECT_FALSE(support.driven);
-      const Vec3 at = scene.model.nodes[support.node].reference_position;
-      const double warp = at.x() / 0.2 - 0.5, weft = at.y() * 3.0 - 0.5;
-      EXPECT_NEAR(warp, std::round(warp), 1e-9);
-      EXPECT_NEAR(weft, std::round(weft), 1e-9);
-      EXPECT_NEAR(at.z(), 0.0, 1e-12);
-      held_crossings.insert(
-          {static_cast<int>(std::lround(warp)), static_cast<int>(std::lround(weft))});
+    // At each of the N^2 crossings the warp's ux and the weft's uy are held and
+    // nothing else between the fibres' ends (the stand-in for friction, docs/scenes.md
+    // §5): supports of one DOF each, at x = 0.2 (j + 1/2), y = (i + 1/2) / 3, on the
+    // warp (ux) and on the weft (uy) that cross there.
+    const int wefts = n;  // beams 0..n-1 are the wefts, n..2n-1 the warps
+    for (const auto& [dof, on_warp] : {std::pair{0, true}, std::pair{1, false}}) {
+      SCOPED_TRACE(on_warp ? "warp ux" : "weft uy");
+      std::array<bool, 6> held{};
+      held[static_cast<std::size_t>(dof)] = true;
+      std::set<std::pair<int, int>> crossings;
+      for (const Support& support : scene.model.supports) {
+        if (support.dofs != held) continue;
+        EXPECT_FALSE(support.driven);
+        const int beam = scene.model.nodes[support.node].beam;
+        EXPECT_EQ(beam >= wefts, on_warp);
+        const Vec3 at = scene.model.nodes[support.node].reference_position;
+        const double warp = at.x() / 0.2 - 0.5, weft = at.y() * 3.0 - 0.5;
+        EXPECT_NEAR(warp, std::round(warp), 1e-9);
+        EXPECT_NEAR(weft, std::round(weft), 1e-9);
+        EXPECT_NEAR(at.z(), 0.0, 1e-12);
+        crossings.insert(
+            {static_cast<int>(std::lround(warp)), static_cast<int>(std::lround(weft))});
+      }
+      ASSERT_EQ(crossings.size(), static_cast<std::size_t>(n * n));
+      EXPECT_EQ(crossings.begin()->first, 0);
+      EXPECT_EQ(crossings.rbegin()->first, n - 1);
+      EXPECT_EQ(crossings.rbegin()->second, n - 1);
     }
-    ASSERT_EQ(held_crossings.size(), static_cast<std::size_t>(n * n));
-    EXPECT_EQ(held_crossings.begin()->first, 0);
-    EXPECT_EQ(held_crossings.rbegin()->first, n - 1);
-    EXPECT_EQ(held_crossings.rbegin()->second, n - 1);
     const auto contact = make_contact_formulation(scene.model, scene.contact);
     EXPECT_NE(contact, nullptr);
   }

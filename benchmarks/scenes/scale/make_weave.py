@@ -35,7 +35,7 @@ PENALTY = 2.59e5  # N/m, Hertz rule of docs/scenes.md §1 (depends on E, nu, R o
 # Sub-steps of the scale scenes (choice, docs/scenes.md §5).
 LAY_SUBSTEPS = 10
 TWIST_SUBSTEPS = 25  # 14.4 deg each (the paper patch: 100); adaptive
-MAX_BISECTIONS = 4  # a failed sub-step is halved at most 4 times (1/16 of it)
+MAX_BISECTIONS = 8  # a failed sub-step is halved at most 8 times (1/256 of it)
 TWIST_DEG = 360.0
 
 
@@ -89,13 +89,14 @@ def holding_forces(length: float, elements: int, phase: float) -> list[float]:
     return forces
 
 
-def crossing_nodes(n: int) -> list[int]:
-    """Warp node numbers at the N crossings, y = (i + 1/2) WEFT_SPACING.
+def crossing_nodes(n: int, elements_per_span: int) -> list[int]:
+    """Node numbers of a fibre at its N crossings, half a spacing in from its ends.
 
-    A warp has ELEMENTS_PER_WARP_SPAN three-node elements per weft spacing, so
-    2 ELEMENTS_PER_WARP_SPAN node intervals; the crossing is the middle one's node.
+    A fibre with `elements_per_span` three-node elements per spacing of the fibres it
+    crosses has 2 elements_per_span node intervals per spacing; the crossing is the
+    node in the middle (an odd count of elements per span puts it at a middle node).
     """
-    per_span = 2 * ELEMENTS_PER_WARP_SPAN
+    per_span = 2 * elements_per_span
     return [per_span * i + per_span // 2 for i in range(n)]
 
 
@@ -139,11 +140,10 @@ def weave(n: int) -> str:
         f"#   warps along y, y from 0 to {fmt(warp_length)}, at x = 0.2 (j + 1/2) (spacing 0.2 m),",
         f"#     {warp_elements} three-node elements each; section a = 0.02, b = 0.005; b vertical;",
         "#   E = 1e9, nu = 0.3; supports as in the paper (weft ends clamped, warp ends hold",
-        "#     ux, uy, uz, ry, rz), and each warp's ux held at its N crossing nodes (a",
-        "#     stand-in for the friction the frictionless contact lacks: without it the",
-        "#     warps slide sideways along the deflected wefts and the lay-down reaches a",
-        "#     limit point from N = 32 on, docs/scenes.md §5); penalty 2.59e5 N/m by the",
-        "#     same Hertz rule.",
+        "#     ux, uy, uz, ry, rz); at every crossing the warp's ux and the weft's uy are",
+        "#     held (a stand-in for the friction the frictionless contact lacks: without",
+        "#     it the fibres slide sideways along each other, docs/scenes.md §5); penalty",
+        "#     2.59e5 N/m by the same Hertz rule.",
         f"#   {n * n} crossings, {elements} elements, {n * (2 * weft_elements + 2 * warp_elements + 2)}"
         " nodes.",
         "# Steps:",
@@ -206,8 +206,11 @@ def weave(n: int) -> str:
                 "",
             ]
     for j in range(n):
-        for node in crossing_nodes(n):
+        for node in crossing_nodes(n, ELEMENTS_PER_WARP_SPAN):
             out += ["[[support]]", f'node = "warp{j}.{node}"', 'dofs = ["ux"]', ""]
+    for i in range(n):
+        for node in crossing_nodes(n, ELEMENTS_PER_WEFT_SPAN):
+            out += ["[[support]]", f'node = "weft{i}.{node}"', 'dofs = ["uy"]', ""]
     out += ["[[monitor]]", 'name = "C"', f'node = "weft{twisted}.end"', ""]
     out += ["[[step]]", 'name = "open_gaps"', "end_time = 1.0", "substeps = 1", ""]
     for j in range(n):
