@@ -183,6 +183,10 @@ double roundoff_force(const Model& model, double size) {
 // an accepted iterate balances the forces to 10⁻⁵ or better; a stiffer penalty fails.
 constexpr double kRoundoffFloorCap = 1e-5;
 
+// (2.25c): a residual within τ that shrank by less than this factor since the
+// previous iteration, also within τ, has reached its floor.
+constexpr double kStalledResidualRatio = 0.5;
+
 double model_size(const Model& model) {
   if (model.nodes.empty()) return 1.0;
   Vec3 lo = model.nodes.front().reference_position, hi = lo;
@@ -313,6 +317,7 @@ class Solver {
     const SolverSettings& settings = model_.solver;
     const int substep = result_.substeps + 1;
     double d_error = 0.0;
+    double previous_l_error = std::numeric_limits<double>::infinity();
     for (int iteration = 0;; ++iteration) {
       bool contact_ok = true;
       assemble(loads, contact_ok);
@@ -337,10 +342,11 @@ class Solver {
         observer_.on_iteration(NewtonRecord{substep, time, iteration, l_error, d_error});
       }
       if (iteration == 0) outcome.first_l_error = l_error;
-      const bool converged =
-          settings.convergence == ConvergenceTest::paper
-              ? paper_test(iteration, l_error, outcome.first_l_error)
-              : strict_test(iteration, l_error, d_error, residual, constraints.constrained);
+      const bool converged = settings.convergence == ConvergenceTest::paper
+                                 ? paper_test(iteration, l_error, outcome.first_l_error)
+                                 : strict_test(iteration, l_error, d_error, previous_l_error,
+                                               residual, constraints.constrained);
+      previous_l_error = l_error;
       if (converged && contact_ && !accept_state()) {
         outcome.tunnelled = contact_->crossing_detected();
         outcome.failure = "the converged state was rejected: " + contact_->failure_reason();
@@ -397,11 +403,12 @@ class Solver {
     return accepted;
   }
 
-  // (2.25): L ≤ τ and (k = 0 or D ≤ τ_D X or L ≤ 10⁻³ τ), τ from (2.24); or (2.25b):
-  // the tangent's round-off floor τ_K (2.24b) lies above τ, is at most 10⁻⁵ of the
-  // largest residual entry, and L ≤ τ_K.
-  bool strict_test(int iteration, double l_error, double d_error, const Eigen::VectorXd& residual,
-                   const std::vector<char>& constrained) const {
+  // (2.25): L ≤ τ and (k = 0 or D ≤ τ_D X or L ≤ 10⁻³ τ), τ from (2.24); or (2.25c):
+  // L ≤ τ at this and the previous iteration and L ≥ ½ L_previous (the residual has
+  // reached its floor); or (2.25b): the tangent's round-off floor τ_K (2.24b) lies
+  // above τ, is at most 10⁻⁵ of the largest residual entry, and L ≤ τ_K.
+  bool strict_test(int iteration, double l_error, double d_error, double previous_l_error,
+                   const Eigen::VectorXd& residual, const std::vector<char>& constrained) const {
     const SolverSettings& settings = model_.solver;
     const double force_scale = residual.lpNorm<Eigen::Infinity>();
     const double tolerance = std::max(
@@ -410,6 +417,10 @@ class Solver {
     if (l_error <= tolerance &&
         (iteration == 0 || small_increment || l_error <= 1e-3 * tolerance)) {
       return true;
+    }
+    if (l_error <= tolerance && previous_l_error <= tolerance &&
+        l_error >= kStalledResidualRatio * previous_l_error) {
+      return true;  // (2.25c)
     }
     // (2.25b); τ_K is only computed where it could accept.
     const double floor_cap = kRoundoffFloorCap * force_scale;

@@ -13,9 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "beams/force_contribution.hpp"
 #include "beams/model.hpp"
 #include "beams/model_state.hpp"
 #include "beams/rotation.hpp"
+#include "beams/system_assembly.hpp"
 
 namespace bc {
 namespace {
@@ -318,6 +320,67 @@ TEST(StaticSolverTest, NewtonIterationsConvergeQuadratically) {
     // Faster than linear: the reduction factor shrinks over the last three iterations.
     EXPECT_LT(final / previous, (*errors)[last - 1] / (*errors)[last - 2]);
   }
+}
+
+// Adds to one DOF a force of fixed size whose sign alternates from one evaluation to
+// the next, with no tangent: a residual floor that no Newton iteration can remove,
+// like the round-off of a large model's element and contact forces.
+class AlternatingNoise : public ForceContribution {
+ public:
+  AlternatingNoise(int dof, double size) : dof_(dof), size_(size) {}
+  void begin_substep(const Model&, const ModelState&) override {}
+  bool assemble(const Model&, const ModelState&, SystemAssembly& assembly) override {
+    sign_ = -sign_;
+    const int dofs[] = {dof_};
+    assembly.add_residual(dofs, Eigen::VectorXd::Constant(1, sign_ * size_));
+    return true;
+  }
+  void commit(const Model&, const ModelState&) override {}
+  void rollback() override {}
+
+ private:
+  int dof_;
+  double size_;
+  double sign_ = 1.0;
+};
+
+TEST(StaticSolverTest, AResidualStalledAtItsFloorWithinTheToleranceConverges) {
+  // (2.25c): a soft rod (E = 1e3 Pa: tip stiffness 3 E I / L^3 = 0.015 N/m) under a
+  // small tip load, with a residual floor of 0.4 of the 1e-6 N tolerance. Each
+  // Newton step then moves the tip by about 2 * 0.4e-6 / 0.015 = 5e-5 m, far above
+  // the increment bound 1e-10 X, so (2.25) alone never accepts; the stalled residual
+  // within the tolerance does, at the second iteration whose L is at the floor.
+  Model model = make_rod(4, ElementType::quadratic, false);
+  model.materials[0].youngs_modulus = 1e3;
+  const double tip_stiffness =
+      3.0 * 1e3 * model.sections[0].section.inertia_1() / (kLength * kLength * kLength);
+  const double load = 1e-5;  // N: a tip deflection of about 0.7 mm
+  model.steps.push_back(tip_load_step(model, "load", 1.0, 1, Vec3(0.0, 0.0, load), Vec3::Zero()));
+  model.steps.back().adaptive = false;
+  const double floor = 0.4 * model.solver.residual_tolerance;
+  AlternatingNoise noise(kDofsPerNode * tip_node(model) + 1, floor);
+
+  ModelState state = initial_state(model);
+  std::vector<NewtonRecord> iterations;
+  SolveObserver observer;
+  observer.on_iteration = [&](const NewtonRecord& record) { iterations.push_back(record); };
+  const SolveResult result = solve_static(model, state, &noise, observer);
+  ASSERT_TRUE(result.converged) << result.failure;
+  ASSERT_GE(iterations.size(), 3u);
+  const NewtonRecord& last = iterations.back();
+  const NewtonRecord& before = iterations[iterations.size() - 2];
+  // Accepted on the stall: both L within the tolerance, at the floor, and an
+  // increment far above what (2.25) asks for.
+  EXPECT_LE(last.l_error, model.solver.residual_tolerance);
+  EXPECT_LE(before.l_error, model.solver.residual_tolerance);
+  EXPECT_GE(last.l_error, 0.9 * floor);
+  EXPECT_GT(last.d_error, 1e3 * model.solver.increment_tolerance);
+  EXPECT_LE(result.newton_iterations, 5);
+  // The state is the loaded rod's within what the floor allows: the tip deflection of
+  // the load alone (linear range, 0.07 % of the length) to the floor's share.
+  const double deflection = total_displacement(model, state, tip_node(model)).z();
+  EXPECT_NEAR(deflection, load / tip_stiffness,
+              1e-3 * load / tip_stiffness + floor / tip_stiffness);
 }
 
 }  // namespace
