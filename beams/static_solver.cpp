@@ -414,13 +414,11 @@ class Solver {
     const double tolerance = std::max(
         {settings.residual_tolerance, settings.relative_tolerance * force_scale, roundoff_});
     const bool small_increment = d_error <= settings.increment_tolerance * size_;
-    if (l_error <= tolerance &&
-        (iteration == 0 || small_increment || l_error <= 1e-3 * tolerance)) {
-      return true;
-    }
-    if (l_error <= tolerance && previous_l_error <= tolerance &&
-        l_error >= kStalledResidualRatio * previous_l_error) {
-      return true;  // (2.25c)
+    if (l_error <= tolerance) {
+      if (iteration == 0 || small_increment || l_error <= 1e-3 * tolerance) return true;
+      const bool stalled = previous_l_error <= tolerance &&
+                           l_error >= kStalledResidualRatio * previous_l_error;  // (2.25c)
+      if (stalled) return true;
     }
     // (2.25b); τ_K is only computed where it could accept.
     const double floor_cap = kRoundoffFloorCap * force_scale;
