@@ -3,6 +3,7 @@
 // of a sub-step and assembles what they add.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "beams/model.hpp"
@@ -34,6 +35,10 @@ class ForceContribution {
   /// Whether the last accept() returned false because two bodies passed through each
   /// other since the last converged state (the tunnelling guard): counted separately.
   virtual bool crossing_detected() const { return false; }
+  /// A fingerprint of the set of contact points that acted in the last assemble():
+  /// equal for equal sets. The static solver's line search (docs/formulation.md
+  /// (2.23a)) runs only on Newton steps that change it.
+  virtual std::uint64_t active_set() const { return 0; }
 };
 
 }  // namespace bc

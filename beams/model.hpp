@@ -116,6 +116,9 @@ struct SolverSettings {
   double increment_tolerance = 1e-10;  ///< D-error bound [m or rad]
   int max_iterations = 25;
   int easy_iterations = 4;  ///< a sub-step converged in ≤ this many lets the next grow ×2
+  /// Line search on Newton steps that change the set of acting contact points
+  /// (docs/formulation.md (2.23a)).
+  bool line_search = true;
   /// Ordering and factorization of the reduced tangent (beams/linear_solver.hpp).
   LinearSolverSettings linear;
 };

@@ -187,6 +187,11 @@ constexpr double kRoundoffFloorCap = 1e-5;
 // previous iteration, also within τ, has reached its floor.
 constexpr double kStalledResidualRatio = 0.5;
 
+// (2.23a): the line search ends once |g(s)| ≤ this fraction of |g(0)|, or after
+// this many residual evaluations.
+constexpr double kLineSearchRatio = 0.5;
+constexpr int kLineSearchResiduals = 6;
+
 double model_size(const Model& model) {
   if (model.nodes.empty()) return 1.0;
   Vec3 lo = model.nodes.front().reference_position, hi = lo;
@@ -318,9 +323,10 @@ class Solver {
     const int substep = result_.substeps + 1;
     double d_error = 0.0;
     double previous_l_error = std::numeric_limits<double>::infinity();
+    bool assembled = false;  // the line search left the current state assembled
     for (int iteration = 0;; ++iteration) {
       bool contact_ok = true;
-      assemble(loads, contact_ok);
+      if (!assembled) assemble(loads, contact_ok);
       if (!contact_ok) {
         outcome.failure = "a contact evaluation failed";
         if (const std::string reason = contact_->failure_reason(); !reason.empty()) {
@@ -388,10 +394,71 @@ class Solver {
           last_delta_[dof] = delta[reduced];
         }
       }
+      const double directional_g0 = directional_residual(constraints.constrained);
       if (!rotations_within_step_limit()) {
         outcome.failure = "a nodal rotation increment reached 0.9 pi";
         return outcome;
       }
+      assembled = settings.line_search && line_search(loads, constraints, directional_g0);
+    }
+  }
+
+  std::uint64_t contact_active_set() const { return contact_ ? contact_->active_set() : 0; }
+
+  // r(u)·Δ over the free DOFs, Δ = last_delta_.
+  double directional_residual(const std::vector<char>& constrained) const {
+    const Eigen::VectorXd& residual = assembly_.residual();
+    double sum = 0.0;
+    for (int dof = 0; dof < model_.dof_count(); ++dof) {
+      if (!constrained[dof]) sum += residual[dof] * last_delta_[dof];
+    }
+    return sum;
+  }
+
+  // (2.23a): the Newton step u_k + sΔ with s from regula falsi on the directional
+  // residual g(s) = r(u_k + sΔ)·Δ (free DOFs), g(0) = r(u_k)·Δ = −ΔᵀKΔ. Nothing is
+  // done unless g(0) < 0; s = 1 is kept if g(1) ≤ 0 or |g(1)| ≤ ½|g(0)|, otherwise
+  // s is searched in the bracket of a sign change of g, at most kLineSearchResiduals
+  // evaluations, each new s within the inner 80 % of its bracket. The state is left
+  // at the chosen s. Returns true if the assembly holds that state's residual and
+  // tangent (the next iteration reuses them).
+  bool line_search(const NodalLoads& loads, const StepConstraints& constraints, double g0) {
+    if (!(g0 < 0.0) || contact_ == nullptr) return false;
+    const std::uint64_t active_set_before = contact_active_set();
+    double s_lo = 0.0, g_lo = g0, s_hi = 1.0, g_hi = 0.0, s = 1.0;
+    for (int evaluation = 0; evaluation < kLineSearchResiduals; ++evaluation) {
+      bool contact_ok = true;
+      assemble(loads, contact_ok);
+      ++result_.line_search_residuals;
+      if (!contact_ok || !assembly_.residual().allFinite()) return false;
+      const double g = directional_residual(constraints.constrained);
+      const bool same_active_set = s == 1.0 && contact_active_set() == active_set_before;
+      if (same_active_set || std::abs(g) <= kLineSearchRatio * std::abs(g0) ||
+          (g < 0.0 && s == 1.0)) {
+        --result_.line_search_residuals;  // reused by the next iteration
+        if (s < 1.0) ++result_.line_search_shortened;
+        return true;
+      }
+      if (g < 0.0) {
+        s_lo = s;
+        g_lo = g;
+      } else {
+        s_hi = s;
+        g_hi = g;
+      }
+      const double secant = s_lo - g_lo * (s_hi - s_lo) / (g_hi - g_lo);
+      const double width = s_hi - s_lo;
+      const double next = std::clamp(secant, s_lo + 0.1 * width, s_lo + 0.9 * width);
+      move_along_increment(next - s, constraints);
+      s = next;
+    }
+    ++result_.line_search_shortened;
+    return false;
+  }
+
+  void move_along_increment(double ds, const StepConstraints& constraints) {
+    for (int dof = 0; dof < model_.dof_count(); ++dof) {
+      if (!constraints.constrained[dof]) state_.increment[dof] += ds * last_delta_[dof];
     }
   }
 

@@ -1,7 +1,10 @@
 // Static, geometrically nonlinear solve of a model (docs/formulation.md (2.19)–(2.27)):
-// load steps split into sub-steps (2.20)–(2.22), full Newton–Raphson on the free DOFs
-// (2.19), automatic bisection of a failed sub-step down to a minimum size and growth
-// after easy ones (2.26), reactions at the supports (2.27).
+// load steps split into sub-steps (2.20)–(2.22), Newton–Raphson on the free DOFs
+// (2.19) with full steps except where a step changes the set of acting contact points
+// (ForceContribution::active_set()): those are shortened by the line search (2.23a)
+// (SolverSettings::line_search, on by default), automatic bisection of a failed
+// sub-step down to a minimum size and growth after easy ones (2.26), reactions at the
+// supports (2.27).
 //
 // Convergence per iteration, as in the paper's appendix (2.23):
 //   L-error = max-norm of the residual on the free DOFs [N, N m]
@@ -69,6 +72,10 @@ struct SolveResult {
   /// others ended the run).
   int tunnelling_detected = 0;
   int tunnelling_bisections = 0;
+  /// Line search (2.23a): Newton steps it shortened, and the residual evaluations it
+  /// made that no Newton iteration reused.
+  int line_search_shortened = 0;
+  int line_search_residuals = 0;
   double final_time = 0.0;  ///< time of the last converged sub-step
   std::string failure;      ///< empty when converged
   double linear_solve_time_s = 0.0;

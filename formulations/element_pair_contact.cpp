@@ -76,6 +76,19 @@ std::uint64_t ElementPairContact::key(const CandidatePair& pair) {
          static_cast<std::uint32_t>(pair.element_b);
 }
 
+namespace {
+
+// SplitMix64's finalizer of a pair key and a point index: well spread 64-bit values,
+// so that a sum of them tells sets of points apart.
+std::uint64_t mixed_hash(std::uint64_t pair_key, int point) {
+  std::uint64_t z = pair_key * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(point) + 1;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
 void ElementPairContact::end_node_dofs(const Model& model, int element,
                                        std::array<int, kMaxPairDofs>& dofs, int offset) {
   const Element& e = model.elements[element];
@@ -444,6 +457,7 @@ void ElementPairContact::keep_one_per_contact(const Model& model, std::vector<ch
 
 void ElementPairContact::assemble_kept(const Model& model, const std::vector<char>& kept,
                                        SystemAssembly& assembly) {
+  active_set_ = 0;
   for (const PairRecord& record : records_) {
     PairHistories& histories = trial_history_[key(record.pair)];
     bool any = false;
@@ -451,6 +465,7 @@ void ElementPairContact::assemble_kept(const Model& model, const std::vector<cha
       const ContactPointContribution& c = contributions_[i];
       if (c.point < static_cast<int>(histories.size())) histories[c.point].carried = kept[i] != 0;
       if (!kept[i]) continue;
+      active_set_ += mixed_hash(key(record.pair), c.point);  // a sum: order-independent
       if (!any) {
         pair_residual_.setZero(record.dof_count);
         if (assembly.with_tangent()) pair_tangent_.setZero(record.dof_count, record.dof_count);

@@ -142,6 +142,7 @@ class ElementPairContact : public ContactFormulation {
   std::vector<ContactReport> reports() const override { return committed_reports_; }
   std::string failure_reason() const override { return failure_reason_; }
   bool crossing_detected() const override { return crossing_detected_; }
+  std::uint64_t active_set() const override { return active_set_; }
   ContactStatistics statistics() const override { return statistics_; }
 
   const BroadPhase& broad_phase() const { return *broad_phase_; }
@@ -218,6 +219,7 @@ class ElementPairContact : public ContactFormulation {
   std::vector<char> carried_before_;  ///< per contribution
   bool evaluation_failed_ = false;
   bool crossing_detected_ = false;
+  std::uint64_t active_set_ = 0;  ///< of the last assemble(): see active_set()
   std::string failure_reason_;
   /// Tunnelling guard: the candidates at the start of the attempt, and the centerline
   /// separations (6.9) of the pairs in the converged configuration of the sub-step.

@@ -450,6 +450,8 @@ void RunRecorder::finish(const SolveResult& result, const ContactStatistics* con
   tunnelling["detected"] = result.tunnelling_detected;
   tunnelling["bisections"] = result.tunnelling_bisections;
   summary["tunnelling"] = std::move(tunnelling);
+  summary["line_search"] = {{"shortened_steps", result.line_search_shortened},
+                            {"extra_residuals", result.line_search_residuals}};
   summary["newton_iterations"] = result.newton_iterations;
   summary["wall_time_s"] = finite_or_null(wall_time_s);
   summary["peak_rss_kb"] = own_peak_rss_kb();

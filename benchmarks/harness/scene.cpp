@@ -173,10 +173,10 @@ void SceneBuilder::read_limits(const TableReader& root) {
 void SceneBuilder::read_solver(const TableReader& root) {
   const toml::table* table = root.table("solver");
   if (table == nullptr) return;
-  const TableReader reader(
-      file, *table, "solver",
-      {"convergence", "paper_tolerance", "residual_tolerance", "relative_tolerance",
-       "increment_tolerance", "max_iterations", "easy_iterations", "ordering", "supernodal_above"});
+  const TableReader reader(file, *table, "solver",
+                           {"convergence", "paper_tolerance", "residual_tolerance",
+                            "relative_tolerance", "increment_tolerance", "max_iterations",
+                            "easy_iterations", "line_search", "ordering", "supernodal_above"});
   SolverSettings& solver = scene.model.solver;
   if (const std::optional<std::string> test = reader.string("convergence")) {
     if (*test == "strict") {
@@ -205,6 +205,7 @@ void SceneBuilder::read_solver(const TableReader& root) {
   solver.max_iterations = reader.bounded_integer("max_iterations", solver.max_iterations, 1, 10000);
   solver.easy_iterations =
       reader.bounded_integer("easy_iterations", solver.easy_iterations, 0, 10000);
+  solver.line_search = reader.boolean("line_search", solver.line_search);
   if (const std::optional<std::string> ordering = reader.string("ordering")) {
     const std::optional<LinearOrdering> chosen = linear_ordering_from_name(*ordering);
     if (!chosen) {

@@ -391,8 +391,8 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
   columns.insert(columns.end(), setting_columns.begin(), setting_columns.end());
   for (const char* column :
        {"status", "converged", "exit_code", "final_time", "failure", "substeps", "bisections",
-        "newton_iterations", "newton_per_substep_median", "newton_per_substep_max",
-        "newton_order_median", "local_iterations_max"}) {
+        "newton_iterations", "line_search_shortened", "newton_per_substep_median",
+        "newton_per_substep_max", "newton_order_median", "local_iterations_max"}) {
     columns.push_back(column);
   }
   for (const std::string& status : status_columns) columns.push_back("local." + status);
@@ -479,6 +479,8 @@ SuiteTable make_suite_table(const std::vector<json>& records, const fs::path& re
     cell["substeps"] = integer_cell(number_at(summary, "substeps"));
     cell["bisections"] = integer_cell(number_at(summary, "bisections"));
     cell["newton_iterations"] = integer_cell(number_at(summary, "newton_iterations"));
+    cell["line_search_shortened"] =
+        integer_cell(number_at(object_at(summary, "line_search"), "shortened_steps"));
     const json& steps = object_at(record, "steps");
     cell["newton_per_substep_median"] = number_cell(number_at(steps, "iterations_median"));
     cell["newton_per_substep_max"] = integer_cell(number_at(steps, "iterations_max"));

@@ -2,13 +2,15 @@
 // (2.19)–(2.27)) on small cantilevers built in code: prescribed motions of a driven
 // support (2.20), (2.21), sub-step independence in the linear range, reactions in
 // equilibrium with the loads (2.27), failure reporting of a non-adaptive step,
-// bisection of an adaptive one (2.26) and the quadratic convergence of the Newton
-// iterations.
+// bisection of an adaptive one (2.26), the quadratic convergence of the Newton
+// iterations, the stalled-residual clause (2.25c) and the line search on contact-set
+// changes (2.23a).
 #include "beams/static_solver.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -381,6 +383,93 @@ TEST(StaticSolverTest, AResidualStalledAtItsFloorWithinTheToleranceConverges) {
   const double deflection = total_displacement(model, state, tip_node(model)).z();
   EXPECT_NEAR(deflection, load / tip_stiffness,
               1e-3 * load / tip_stiffness + floor / tip_stiffness);
+}
+
+// A penalty wall under the rod's tip: for uz < −gap the tip penetrates by
+// p = −gap − uz, with energy ½ ε p² (residual −ε p on uz, tangent ε). Its acting
+// set is {the tip} or {}, reported through active_set() unless `hide_active_set`.
+class TipWall : public ForceContribution {
+ public:
+  TipWall(int node, double gap, double penalty, bool hide_active_set)
+      : node_(node), gap_(gap), penalty_(penalty), hide_(hide_active_set) {}
+  void begin_substep(const Model&, const ModelState&) override {}
+  bool assemble(const Model& model, const ModelState& state, SystemAssembly& assembly) override {
+    const double penetration = -gap_ - total_displacement(model, state, node_).z();
+    touching_ = penetration > 0.0;
+    if (touching_) {
+      const int dofs[] = {kDofsPerNode * node_ + 2};
+      assembly.add(dofs, Eigen::VectorXd::Constant(1, -penalty_ * penetration),
+                   Eigen::MatrixXd::Constant(1, 1, penalty_));
+    }
+    return true;
+  }
+  void commit(const Model&, const ModelState&) override {}
+  void rollback() override {}
+  std::uint64_t active_set() const override { return touching_ && !hide_ ? 1 : 0; }
+
+ private:
+  int node_;
+  double gap_, penalty_;
+  bool hide_;
+  bool touching_ = false;
+};
+
+struct WallRun {
+  SolveResult result;
+  double tip_deflection = 0.0;
+  std::vector<NewtonRecord> iterations;
+};
+
+// The rod loaded down by five times the force that closes a 2 cm gap to a stiff
+// wall (ε = 10¹⁰ N/m, 3400 times the rod's tip stiffness): the first Newton step,
+// which does not know the wall, ends 8 cm inside it.
+WallRun press_on_wall(bool line_search, bool hide_active_set) {
+  Model model = make_rod(8, ElementType::quadratic, false);
+  const double tip_stiffness = 3.0 * bending_stiffness(model) / (kLength * kLength * kLength);
+  const double gap = 0.02;
+  model.steps.push_back(tip_load_step(model, "press", 1.0, 1,
+                                      Vec3(0.0, 0.0, -5.0 * gap * tip_stiffness), Vec3::Zero()));
+  model.steps.back().adaptive = false;
+  model.solver.line_search = line_search;
+  TipWall wall(tip_node(model), gap, 1e10, hide_active_set);
+  WallRun run;
+  ModelState state = initial_state(model);
+  SolveObserver observer;
+  observer.on_iteration = [&](const NewtonRecord& record) { run.iterations.push_back(record); };
+  run.result = solve_static(model, state, &wall, observer);
+  run.tip_deflection = total_displacement(model, state, tip_node(model)).z();
+  return run;
+}
+
+TEST(StaticSolverTest, LineSearchShortensTheStepIntoAContactAndKeepsTheSolution) {
+  // (2.23a): the step that makes the tip touch the wall changes the acting set and
+  // overshoots, so it is shortened; both runs end at the same equilibrium, the wall
+  // carrying 4/5 of the 2.9e5 N load about 2.4e-5 m inside it.
+  const WallRun searched = press_on_wall(true, false);
+  const WallRun full = press_on_wall(false, false);
+  ASSERT_TRUE(searched.result.converged) << searched.result.failure;
+  ASSERT_TRUE(full.result.converged) << full.result.failure;
+  EXPECT_GE(searched.result.line_search_shortened, 1);
+  EXPECT_EQ(full.result.line_search_shortened, 0);
+  EXPECT_EQ(full.result.line_search_residuals, 0);
+  EXPECT_LT(searched.tip_deflection, -0.02);
+  EXPECT_GT(searched.tip_deflection, -0.0203);
+  EXPECT_NEAR(searched.tip_deflection, full.tip_deflection, 1e-12);
+}
+
+TEST(StaticSolverTest, LineSearchLeavesStepsThatKeepTheContactSetAlone) {
+  // The same press, but the wall reports one acting set throughout: the line search
+  // must not act, and the iterates are full Newton's, record for record.
+  const WallRun hidden = press_on_wall(true, true);
+  const WallRun full = press_on_wall(false, true);
+  ASSERT_TRUE(hidden.result.converged) << hidden.result.failure;
+  EXPECT_EQ(hidden.result.line_search_shortened, 0);
+  EXPECT_EQ(hidden.result.line_search_residuals, 0);
+  ASSERT_EQ(hidden.iterations.size(), full.iterations.size());
+  for (std::size_t k = 0; k < full.iterations.size(); ++k) {
+    EXPECT_EQ(hidden.iterations[k].l_error, full.iterations[k].l_error) << k;
+    EXPECT_EQ(hidden.iterations[k].d_error, full.iterations[k].d_error) << k;
+  }
 }
 
 }  // namespace

@@ -110,13 +110,22 @@ TEST_P(PaperRegressionTest, NewtonCountsAndResultsAreUnchanged) {
 //   iterations, 35 bisections before);
 // * the capsule screen (6.4a) leaves pairs farther apart than the margin with the
 //   separated history of their last evaluation; cases 1, 2 and the fibres are
-//   identical with and without it (PaperScreen below).
+//   identical with and without it (PaperScreen below);
+// * the line search on steps that change the contact set (docs/formulation.md
+//   (2.23a)): case 2 takes 1446 Newton iterations instead of 1466, with the same
+//   results; case 3 runs its 200 nominal sub-steps without a bisection (201 sub-steps,
+//   1041 iterations, against 236, 1985 and 32 bisections). Case 3's reactions agree
+//   to 3.5e-9 of the peak at the times both runs share, but the bisected run's
+//   sub-steps ended half a nominal step off the grid after its first bisection, so
+//   the peaks over the sampled times moved: reaction force 21568921.1704 →
+//   21683484.88, moment 22818163.3391 → 22701551.022, penetration 0.0215689211704 →
+//   0.02168348488.
 const PinnedCase kPinned[] = {PinnedCase{"cantilever_case1", 60, 242, 0, "C", 1.52262422447, "B",
                                          10021543.2017, 9446180.79513, 0.0100215432017},
-                              PinnedCase{"cantilever_case2", 401, 1466, 0, "C", 0.0516722708777,
+                              PinnedCase{"cantilever_case2", 401, 1446, 0, "C", 0.0516722708777,
                                          "B", 240328.944395, 599979.424492, 0.000240328944395},
-                              PinnedCase{"cantilever_case3", 236, 1985, 32, "C", 1.5, "B",
-                                         21568921.1704, 22818163.3391, 0.0215689211704},
+                              PinnedCase{"cantilever_case3", 201, 1041, 0, "C", 1.5, "B",
+                                         21683484.88, 22701551.022, 0.02168348488},
                               PinnedCase{"cantilever_case4", 220, 880, 0, "C", 0.254957872604, "B",
                                          762069.21218, 1074043.81909, 0.000762069212179},
                               PinnedCase{"fibres_twisting", 102, 418, 0, "C", 0.0, "C",

@@ -546,32 +546,40 @@ TEST(ElementPairContactHistoryTest, PairsLeavingTheCandidatesForgetTheirHistory)
   EXPECT_THAT(contact.seen, ::testing::Each(-1.0));
 }
 
-// Bisection in the solver rolls the MS-MS history back. With ε = 1e9 the
-// crossing cantilevers' press in 4 adaptive sub-steps fails where contact starts
-// (Newton alternates between contact and no contact) and is bisected; started
-// with 64 sub-steps it is not. Frictionless and elastic: both must end in the
+// Bisection in the solver rolls the MS-MS history back. With ε = 1e9 and without
+// the line search (2.23a), the crossing cantilevers' press in 4 adaptive sub-steps
+// fails where contact starts (Newton alternates between contact and no contact) and
+// is bisected; started with 64 sub-steps it is not. With the line search the 4
+// sub-steps need no bisection. Frictionless and elastic: all three must end in the
 // same state.
 TEST(MsmsBisectionTest, BisectedPressEndsWhereSmallSubstepsEnd) {
   const std::string file = scene_path("validation/crossing_cantilevers_circular.toml");
-  const Scene coarse = read_scene(file);
+  Scene coarse = read_scene(file);
   const Scene fine =
       parse_scene(replace_once(read_text(file), "substeps = 4", "substeps = 64"), file);
   ContactSettings settings = coarse.contact;
   settings.penalty = 1e9;
+  const ContactRun searched_run = solve_with_contact(coarse, settings);
+  coarse.model.solver.line_search = false;
   const ContactRun coarse_run = solve_with_contact(coarse, settings);
   const ContactRun fine_run = solve_with_contact(fine, settings);
+  ASSERT_TRUE(searched_run.result.converged) << searched_run.result.failure;
   ASSERT_TRUE(coarse_run.result.converged) << coarse_run.result.failure;
   ASSERT_TRUE(fine_run.result.converged) << fine_run.result.failure;
+  EXPECT_EQ(searched_run.result.bisections, 0);
+  EXPECT_GE(searched_run.result.line_search_shortened, 1);
   EXPECT_GT(coarse_run.result.bisections, 0);
   EXPECT_EQ(fine_run.result.bisections, 0);
-  ASSERT_EQ(coarse_run.substeps.back().reports.size(), 1u);
   ASSERT_EQ(fine_run.substeps.back().reports.size(), 1u);
-  const ContactReport& c = coarse_run.substeps.back().reports.front();
   const ContactReport& f = fine_run.substeps.back().reports.front();
-  EXPECT_EQ(c.element_a, f.element_a);
-  EXPECT_EQ(c.element_b, f.element_b);
-  EXPECT_LT((c.force_on_a - f.force_on_a).norm(), 1e-6 * f.force_on_a.norm());
-  EXPECT_LT((c.point_a - f.point_a).norm(), 1e-9);
+  for (const ContactRun* run : {&coarse_run, &searched_run}) {
+    ASSERT_EQ(run->substeps.back().reports.size(), 1u);
+    const ContactReport& c = run->substeps.back().reports.front();
+    EXPECT_EQ(c.element_a, f.element_a);
+    EXPECT_EQ(c.element_b, f.element_b);
+    EXPECT_LT((c.force_on_a - f.force_on_a).norm(), 1e-6 * f.force_on_a.norm());
+    EXPECT_LT((c.point_a - f.point_a).norm(), 1e-9);
+  }
 }
 
 // ---------------------------------------------------------------------------

@@ -10,6 +10,8 @@
 //    does not converge;
 //  - parallel cantilevers: the single MS-MS point fails, the multi-point MS-MS converges
 //    to line-to-line's force;
+//  - alternating contact with half the sub-steps converges with the line search (2.23a)
+//    and cycles without it;
 //  - the generated files are what benchmarks/scenes/stress/generate.py writes.
 #include <gtest/gtest.h>
 
@@ -244,6 +246,26 @@ TEST(StressScenesTest, ParallelCantileversWithRingPointsCarryTheLineToLineForce)
   EXPECT_GT(rings.force_on_a.norm(), 100.0);
   EXPECT_NEAR(rings.force_on_a.norm(), line.force_on_a.norm(), 2e-3 * line.force_on_a.norm());
   EXPECT_LT(rings.force_on_a.z(), -0.999 * rings.force_on_a.norm());  // B pushes A down
+}
+
+// Alternating contact, the paper's case 2 with half its sub-steps (3.6° of twist per
+// sub-step, not adaptive as in the paper): without the line search (2.23a), MS-MS
+// falls into a 2-cycle where the contact starts (L-error alternating between about
+// 1e7 and 3e5 N) and stops at t = 1.06; with it, the run converges, shortening some
+// of the steps that start or end the contact.
+TEST(StressScenesTest, AlternatingContactWithHalfTheSubstepsNeedsTheLineSearch) {
+  Scene scene = read_scene(scene_path("stress/alternating/case2_substeps_half.toml"));
+  ASSERT_EQ(scene.contact.formulation, "msms");
+  ASSERT_TRUE(scene.model.solver.line_search);
+  const PressRun searched = press(scene);
+  ASSERT_TRUE(searched.result.converged) << searched.result.failure;
+  EXPECT_EQ(searched.result.bisections, 0);
+  EXPECT_GE(searched.result.line_search_shortened, 1);
+  scene.model.solver.line_search = false;
+  const PressRun full = press(scene);
+  EXPECT_FALSE(full.result.converged);
+  EXPECT_NEAR(full.result.final_time, 1.06, 1e-9);
+  EXPECT_NE(full.result.failure.find("no convergence"), std::string::npos) << full.result.failure;
 }
 
 // benchmarks/scenes/stress/generate.py --check: the committed scenes and suite are
