@@ -605,6 +605,10 @@ verify = true
     for comment, sweep in msms_blocks:
         text += "\n" + "".join(f"# {line}\n" for line in comment) + "[[runs]]\n" + scene_list
         text += 'formulations = ["msms"]\n[runs.sweep]\n' + sweep
+    text += ("\n# The paper code's convergence test (docs/formulation.md (2.25a)) on every scene and\n"
+             "# formulation: what it changes against the strict default (docs/formulation.md,\n"
+             "# \"Which test is the default\").\n[[runs]]\n" + scene_list
+             + 'formulations = ["all"]\n[runs.sweep]\nconvergence = "paper"\n')
     for path, analytic in scenes:
         if not analytic:
             continue
