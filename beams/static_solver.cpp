@@ -394,24 +394,19 @@ class Solver {
           last_delta_[dof] = delta[reduced];
         }
       }
-      const double directional_g0 = directional_residual(constraints.constrained);
       if (!rotations_within_step_limit()) {
         outcome.failure = "a nodal rotation increment reached 0.9 pi";
         return outcome;
       }
-      assembled = settings.line_search && line_search(loads, constraints, directional_g0);
+      assembled = settings.line_search && line_search(loads);
     }
   }
 
-  std::uint64_t contact_active_set() const { return contact_ ? contact_->active_set() : 0; }
-
-  // r(u)·Δ over the free DOFs, Δ = last_delta_.
-  double directional_residual(const std::vector<char>& constrained) const {
+  // r(u)·Δ over the free DOFs: Δ = last_delta_ is zero on the constrained ones.
+  double directional_residual() const {
     const Eigen::VectorXd& residual = assembly_.residual();
     double sum = 0.0;
-    for (int dof = 0; dof < model_.dof_count(); ++dof) {
-      if (!constrained[dof]) sum += residual[dof] * last_delta_[dof];
-    }
+    for (int dof = 0; dof < model_.dof_count(); ++dof) sum += residual[dof] * last_delta_[dof];
     return sum;
   }
 
@@ -420,19 +415,22 @@ class Solver {
   // done unless g(0) < 0; s = 1 is kept if g(1) ≤ 0 or |g(1)| ≤ ½|g(0)|, otherwise
   // s is searched in the bracket of a sign change of g, at most kLineSearchResiduals
   // evaluations, each new s within the inner 80 % of its bracket. The state is left
-  // at the chosen s. Returns true if the assembly holds that state's residual and
-  // tangent (the next iteration reuses them).
-  bool line_search(const NodalLoads& loads, const StepConstraints& constraints, double g0) {
-    if (!(g0 < 0.0) || contact_ == nullptr) return false;
-    const std::uint64_t active_set_before = contact_active_set();
+  // at the chosen s. Called with the state at u_k + Δ and the assembly still at u_k.
+  // Returns true if the assembly holds the chosen state's residual and tangent (the
+  // next iteration reuses them).
+  bool line_search(const NodalLoads& loads) {
+    if (contact_ == nullptr) return false;
+    const double g0 = directional_residual();
+    if (!(g0 < 0.0)) return false;
+    const std::uint64_t active_set_before = contact_->active_set();
     double s_lo = 0.0, g_lo = g0, s_hi = 1.0, g_hi = 0.0, s = 1.0;
     for (int evaluation = 0; evaluation < kLineSearchResiduals; ++evaluation) {
       bool contact_ok = true;
       assemble(loads, contact_ok);
       ++result_.line_search_residuals;
       if (!contact_ok || !assembly_.residual().allFinite()) return false;
-      const double g = directional_residual(constraints.constrained);
-      const bool same_active_set = s == 1.0 && contact_active_set() == active_set_before;
+      const double g = directional_residual();
+      const bool same_active_set = s == 1.0 && contact_->active_set() == active_set_before;
       if (same_active_set || std::abs(g) <= kLineSearchRatio * std::abs(g0) ||
           (g < 0.0 && s == 1.0)) {
         --result_.line_search_residuals;  // reused by the next iteration
@@ -449,17 +447,11 @@ class Solver {
       const double secant = s_lo - g_lo * (s_hi - s_lo) / (g_hi - g_lo);
       const double width = s_hi - s_lo;
       const double next = std::clamp(secant, s_lo + 0.1 * width, s_lo + 0.9 * width);
-      move_along_increment(next - s, constraints);
+      state_.increment += (next - s) * last_delta_;  // zero on the constrained DOFs
       s = next;
     }
     ++result_.line_search_shortened;
     return false;
-  }
-
-  void move_along_increment(double ds, const StepConstraints& constraints) {
-    for (int dof = 0; dof < model_.dof_count(); ++dof) {
-      if (!constraints.constrained[dof]) state_.increment[dof] += ds * last_delta_[dof];
-    }
   }
 
   // The contact's verdict on a state that passed the convergence test.

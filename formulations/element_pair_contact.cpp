@@ -459,13 +459,14 @@ void ElementPairContact::assemble_kept(const Model& model, const std::vector<cha
                                        SystemAssembly& assembly) {
   active_set_ = 0;
   for (const PairRecord& record : records_) {
-    PairHistories& histories = trial_history_[key(record.pair)];
+    const std::uint64_t pair_key = key(record.pair);
+    PairHistories& histories = trial_history_[pair_key];
     bool any = false;
     for (std::size_t i = record.first; i < record.first + record.count; ++i) {
       const ContactPointContribution& c = contributions_[i];
       if (c.point < static_cast<int>(histories.size())) histories[c.point].carried = kept[i] != 0;
       if (!kept[i]) continue;
-      active_set_ += mixed_hash(key(record.pair), c.point);  // a sum: order-independent
+      active_set_ += mixed_hash(pair_key, c.point);  // a sum: order-independent
       if (!any) {
         pair_residual_.setZero(record.dof_count);
         if (assembly.with_tangent()) pair_tangent_.setZero(record.dof_count, record.dof_count);
