@@ -64,9 +64,13 @@ Pair near_parallel_pair(const SuperellipseSection& section, double angle_deg, do
   return pair;
 }
 
+// Four ring points, blended between 2° and 5° (the tests below pick their angles in
+// that range; the defaults are 2° and 15°).
 MsmsMultiPointOptions four_points() {
   MsmsMultiPointOptions options;
   options.points = 4;
+  options.full_angle_deg = 2.0;
+  options.off_angle_deg = 5.0;
   return options;
 }
 
@@ -243,16 +247,17 @@ TEST(MsmsRingPointTest, TangentWithoutTheRingSensitivityIsWrong) {
 }
 
 // The whole formulation through the contact layer (single point, ring points, blend):
-// two one-element beams crossing at small angles.
+// two one-element beams crossing at small angles, within the default blend (2° to 15°;
+// at 10° the crossing is short, and one ring point reaches it).
 TEST(MsmsMultiPointFormulationTest, PairEvaluationMatchesFiniteDifferencesAcrossTheBlend) {
-  for (double angle : {1.0, 3.5, 4.5}) {
+  for (double angle : {1.0, 3.5, 4.5, 10.0}) {
     const test_support::CrossingPair pair{
         .formulation = "msms", .angle_deg = angle, .overlap = 0.004, .table = "multi_point = 4"};
     const test_support::PairCheck check = test_support::check_formulation_pair(pair);
     ASSERT_FALSE(check.reports.empty()) << angle;
     int rings = 0;
     for (const ContactReport& report : check.reports) rings += report.point > 0 ? 1 : 0;
-    EXPECT_GE(rings, 2) << angle;
+    EXPECT_GE(rings, angle < 5.0 ? 2 : 1) << angle;
     EXPECT_EQ(check.reports.size() - rings, angle < 2.0 ? 0u : 1u) << angle;
     test_support::expect_matches_finite_differences(check);
   }

@@ -12,6 +12,9 @@
 //    to line-to-line's force;
 //  - alternating contact with half the sub-steps converges with the line search (2.23a)
 //    and cycles without it;
+//  - two beams twisted by half a turn converge with ring points up to the default
+//    multi-point off angle (15°), cycle with the blend ending at 5°, and agree with
+//    line-to-line;
 //  - the generated files are what benchmarks/scenes/stress/generate.py writes.
 #include <gtest/gtest.h>
 
@@ -246,6 +249,37 @@ TEST(StressScenesTest, ParallelCantileversWithRingPointsCarryTheLineToLineForce)
   EXPECT_GT(rings.force_on_a.norm(), 100.0);
   EXPECT_NEAR(rings.force_on_a.norm(), line.force_on_a.norm(), 2e-3 * line.force_on_a.norm());
   EXPECT_LT(rings.force_on_a.z(), -0.999 * rings.force_on_a.norm());  // B pushes A down
+}
+
+// Two beams twisted around each other by half a turn (stress/twisted_pair/twist_180deg):
+// their contact is a line along the helix while their chords cross at up to about 7°.
+// With the multi-point blend ending at 5° (the earlier default), single points carry
+// that line beyond 5°: the pairs next to an element end find extra points at the
+// possible-neighbour limit |ζ| = 1.1 (6.5), which appear and vanish from one iteration
+// to the next, and Newton cycles (stops at t = 12.47). With the default 15° the ring
+// points carry it to the end, and the resultant is within 3 % of line-to-line's
+// (measured 142 779 N against 139 019 N).
+TEST(StressScenesTest, TwistedPairToHalfATurnNeedsRingPointsUpToItsHelixAngle) {
+  const std::string text = read_text(scene_path("stress/twisted_pair/twist_180deg.toml"));
+  const auto with_msms = [&](const std::string& table, const std::string& name) {
+    return parse_scene(replace_all(text, "[output]", "[contact.msms]\n" + table + "\n[output]"),
+                       name);
+  };
+  const PressRun rings = press(with_msms("multi_point = 4\n", "twist_180deg_rings.toml"));
+  ASSERT_TRUE(rings.result.converged) << rings.result.failure;
+  EXPECT_EQ(rings.result.bisections, 0);
+  const PressRun narrow = press(with_msms("multi_point = 4\nmulti_point_off_angle = 5.0\n",
+                                          "twist_180deg_narrow_blend.toml"));
+  EXPECT_FALSE(narrow.result.converged);
+  EXPECT_NE(narrow.result.failure.find("no convergence"), std::string::npos)
+      << narrow.result.failure;
+  const std::string contact = "[contact]\nformulation = \"msms\"\n";
+  ASSERT_NE(text.find(contact), std::string::npos);
+  const PressRun line = press(parse_scene(
+      replace_all(text, contact, "[contact]\nformulation = \"line_to_line\"\n"), "twist_ltl.toml"));
+  ASSERT_TRUE(line.result.converged) << line.result.failure;
+  EXPECT_GT(line.force_on_a.norm(), 1e5);
+  EXPECT_NEAR(rings.force_on_a.norm(), line.force_on_a.norm(), 0.03 * line.force_on_a.norm());
 }
 
 // Alternating contact, the paper's case 2 with half its sub-steps (3.6° of twist per

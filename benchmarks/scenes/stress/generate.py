@@ -475,7 +475,7 @@ def twisted_pair_scene(*, twist_deg, steps):
         "rotation together. Without contact the two chords would cross in the middle: the",
         "contact holds them apart along their length, at an angle between the chords that",
         f"grows with the twist (an estimate: {relative:.1f} degrees at the end), through the",
-        "multi-point MS-MS blend (2 to 5 degrees by default). Penalties of one force scale:",
+        "multi-point MS-MS blend (2 to 15 degrees by default). Penalties of one force scale:",
         f"eps = {num(penalty)} N/m per point (MS-MS, point-to-point), line penalty eps / L_e =",
         f"{num(line_penalty)} N/m^2 (line-to-line, all-angle). No closed form: the formulations",
         "are compared with each other (total normal force, contact extent, Newton).",
