@@ -951,9 +951,10 @@ TEST(BenchCommandTest, ABenchKilledMidwayKeepsEarlierResultsAndARerunResumes) {
     const nlohmann::json summary = nlohmann::json::parse(read_text(runs / name / "summary.json"));
     EXPECT_TRUE(summary.at("converged").get<bool>()) << name;
     EXPECT_EQ(summary.at("substeps").get<int>(), 400) << name;
-    EXPECT_NO_THROW(
-        static_cast<void>(nlohmann::json::parse(read_text(runs / name / "harness.json"))))
+    nlohmann::json harness;
+    EXPECT_NO_THROW(harness = nlohmann::json::parse(read_text(runs / name / "harness.json")))
         << name;
+    EXPECT_TRUE(harness.is_object()) << name;
   }
   EXPECT_GE(finished, 1u);
   EXPECT_LT(finished, 3u) << "the kill came after the last run";
