@@ -32,7 +32,7 @@ namespace bc {
 struct MsmsMultiPointOptions {
   int points = 0;               ///< ring points per element pair K; 0: off (single point)
   double full_angle_deg = 2.0;  ///< chord angle at and below which only ring points act
-  double off_angle_deg = 15.0;  ///< chord angle at and above which only the single point acts
+  double off_angle_deg = 5.0;   ///< chord angle at and above which only the single point acts
   bool enabled() const { return points > 0; }
 };
 

@@ -64,8 +64,8 @@ Pair near_parallel_pair(const SuperellipseSection& section, double angle_deg, do
   return pair;
 }
 
-// Four ring points, blended between 2° and 5° (the tests below pick their angles in
-// that range; the defaults are 2° and 15°).
+// Four ring points, blended between 2° and 5° (the defaults, set here so that the tests
+// below keep their angles in that range).
 MsmsMultiPointOptions four_points() {
   MsmsMultiPointOptions options;
   options.points = 4;
@@ -247,12 +247,16 @@ TEST(MsmsRingPointTest, TangentWithoutTheRingSensitivityIsWrong) {
 }
 
 // The whole formulation through the contact layer (single point, ring points, blend):
-// two one-element beams crossing at small angles, within the default blend (2° to 15°;
-// at 10° the crossing is short, and one ring point reaches it).
+// two one-element beams crossing at small angles, within the default blend (2° to 5°),
+// and at 10° within a blend to 15° (the crossing is short there, and one ring point
+// reaches it).
 TEST(MsmsMultiPointFormulationTest, PairEvaluationMatchesFiniteDifferencesAcrossTheBlend) {
   for (double angle : {1.0, 3.5, 4.5, 10.0}) {
     const test_support::CrossingPair pair{
-        .formulation = "msms", .angle_deg = angle, .overlap = 0.004, .table = "multi_point = 4"};
+        .formulation = "msms",
+        .angle_deg = angle,
+        .overlap = 0.004,
+        .table = angle < 5.0 ? "multi_point = 4" : "multi_point = 4\nmulti_point_off_angle = 15.0"};
     const test_support::PairCheck check = test_support::check_formulation_pair(pair);
     ASSERT_FALSE(check.reports.empty()) << angle;
     int rings = 0;

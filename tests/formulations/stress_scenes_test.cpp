@@ -12,9 +12,9 @@
 //    to line-to-line's force;
 //  - alternating contact with half the sub-steps converges with the line search (2.23a)
 //    and cycles without it;
-//  - two beams twisted by half a turn converge with ring points up to the default
-//    multi-point off angle (15°), cycle with the blend ending at 5°, and agree with
-//    line-to-line;
+//  - where the multi-point blend ends: two beams twisted by half a turn converge with
+//    the blend to 15° (and agree with line-to-line) and cycle with the default 5°; flat
+//    faces at 10° converge with 5° and fail with 15°;
 //  - the generated files are what benchmarks/scenes/stress/generate.py writes.
 #include <gtest/gtest.h>
 
@@ -251,35 +251,61 @@ TEST(StressScenesTest, ParallelCantileversWithRingPointsCarryTheLineToLineForce)
   EXPECT_LT(rings.force_on_a.z(), -0.999 * rings.force_on_a.norm());  // B pushes A down
 }
 
-// Two beams twisted around each other by half a turn (stress/twisted_pair/twist_180deg):
-// their contact is a line along the helix while their chords cross at up to about 7°.
-// With the multi-point blend ending at 5° (the earlier default), single points carry
-// that line beyond 5°: the pairs next to an element end find extra points at the
-// possible-neighbour limit |ζ| = 1.1 (6.5), which appear and vanish from one iteration
-// to the next, and Newton cycles (stops at t = 12.47). With the default 15° the ring
-// points carry it to the end, and the resultant is within 3 % of line-to-line's
-// (measured 142 779 N against 139 019 N).
+// Where the multi-point blend ends (docs/formulation.md, "Where the blend ends"), the two
+// sides measured. Two beams twisted around each other by half a turn
+// (stress/twisted_pair/twist_180deg) touch along the helix while their chords cross at up
+// to about 7°. With the blend ending at 5° (the default), single points carry that line
+// beyond 5°: the pairs next to an element end find extra points at the possible-neighbour
+// limit |ζ| = 1.1 (6.5), which appear and vanish from one iteration to the next, and
+// Newton cycles (stops at t = 12.47). With the blend to 15° the ring points carry it to the
+// end, and the resultant is within 3 % of line-to-line's (measured 142 779 N against
+// 139 019 N).
 TEST(StressScenesTest, TwistedPairToHalfATurnNeedsRingPointsUpToItsHelixAngle) {
   const std::string text = read_text(scene_path("stress/twisted_pair/twist_180deg.toml"));
   const auto with_msms = [&](const std::string& table, const std::string& name) {
     return parse_scene(replace_all(text, "[output]", "[contact.msms]\n" + table + "\n[output]"),
                        name);
   };
-  const PressRun rings = press(with_msms("multi_point = 4\n", "twist_180deg_rings.toml"));
-  ASSERT_TRUE(rings.result.converged) << rings.result.failure;
-  EXPECT_EQ(rings.result.bisections, 0);
-  const PressRun narrow = press(with_msms("multi_point = 4\nmulti_point_off_angle = 5.0\n",
-                                          "twist_180deg_narrow_blend.toml"));
+  const PressRun narrow = press(with_msms("multi_point = 4\n", "twist_180deg_rings.toml"));
   EXPECT_FALSE(narrow.result.converged);
   EXPECT_NE(narrow.result.failure.find("no convergence"), std::string::npos)
       << narrow.result.failure;
+  const PressRun wide = press(
+      with_msms("multi_point = 4\nmulti_point_off_angle = 15.0\n", "twist_180deg_wide_blend.toml"));
+  ASSERT_TRUE(wide.result.converged) << wide.result.failure;
+  EXPECT_EQ(wide.result.bisections, 0);
   const std::string contact = "[contact]\nformulation = \"msms\"\n";
   ASSERT_NE(text.find(contact), std::string::npos);
   const PressRun line = press(parse_scene(
       replace_all(text, contact, "[contact]\nformulation = \"line_to_line\"\n"), "twist_ltl.toml"));
   ASSERT_TRUE(line.result.converged) << line.result.failure;
   EXPECT_GT(line.force_on_a.norm(), 1e5);
-  EXPECT_NEAR(rings.force_on_a.norm(), line.force_on_a.norm(), 0.03 * line.force_on_a.norm());
+  EXPECT_NEAR(wide.force_on_a.norm(), line.force_on_a.norm(), 0.03 * line.force_on_a.norm());
+}
+
+// The other side: flat faces (n = 10) crossing at 10° converge with the blend to 5° (one
+// point only there), at the closed-form force (7.4), and fail with the blend to 15°, where
+// the blend's single point no longer solves its local problem on the flat faces tilted by
+// the ring points ("not_converged for a pair in contact").
+TEST(StressScenesTest, FlatFacesAtTenDegreesNeedTheBlendToEndBelowTen) {
+  const std::string path = scene_path("stress/flat_faces/n10_10deg.toml");
+  const std::string text = read_text(path);
+  const auto with_msms = [&](const std::string& table, const std::string& name) {
+    return parse_scene(replace_all(text, "[output]", "[contact.msms]\n" + table + "\n[output]"),
+                       name);
+  };
+  const PressRun narrow = press(with_msms("multi_point = 4\n", "n10_10deg_rings.toml"));
+  ASSERT_TRUE(narrow.result.converged) << narrow.result.failure;
+  const double closed_form =
+      crossing_cantilevers_force(crossing_cantilevers(read_scene(path)), 1e8);
+  // Measured 330.02 N against 329.30 N: the point sits off the faces' middle, which
+  // moves the load on the cantilevers (at 90° the difference is 3.9 %).
+  EXPECT_NEAR(narrow.force_on_a.norm(), closed_form, 5e-3 * closed_form);
+  const PressRun wide = press(
+      with_msms("multi_point = 4\nmulti_point_off_angle = 15.0\n", "n10_10deg_wide_blend.toml"));
+  EXPECT_FALSE(wide.result.converged);
+  EXPECT_NE(wide.result.failure.find("not_converged for a pair in contact"), std::string::npos)
+      << wide.result.failure;
 }
 
 // Alternating contact, the paper's case 2 with half its sub-steps (3.6° of twist per

@@ -291,7 +291,7 @@ def crossing_angle_scenes():
 def flat_face_scenes():
     scenes = []
     for n in (4, 6, 10, 20):
-        for theta in (90.0, 1.0, 0.0):
+        for theta in (90.0, 10.0, 5.0, 1.0, 0.0):
             name = f"flat_faces_n{n}_{angle_tag(theta)}"
             text, _ = crossing_scene(
                 name=name,
@@ -475,7 +475,7 @@ def twisted_pair_scene(*, twist_deg, steps):
         "rotation together. Without contact the two chords would cross in the middle: the",
         "contact holds them apart along their length, at an angle between the chords that",
         f"grows with the twist (an estimate: {relative:.1f} degrees at the end), through the",
-        "multi-point MS-MS blend (2 to 15 degrees by default). Penalties of one force scale:",
+        "multi-point MS-MS blend (2 to 5 degrees by default). Penalties of one force scale:",
         f"eps = {num(penalty)} N/m per point (MS-MS, point-to-point), line penalty eps / L_e =",
         f"{num(line_penalty)} N/m^2 (line-to-line, all-angle). No closed form: the formulations",
         "are compared with each other (total normal force, contact extent, Newton).",
@@ -598,6 +598,10 @@ verify = true
         (["Multi-point MS-MS for near-parallel pairs (docs/formulation.md (5.11)-(5.16)), off by",
           "default: four ring points per pair, without and with the global fallback."],
          "msms.multi_point = 4\nmsms.global_fallback = [false, true]\n"),
+        (["The same with the blend ending at 15 degrees instead of 5 (and the global fallback):",
+          "ring points carry the twisted pairs' helical line contact, but the flat faces at 5",
+          "and 10 degrees fail (docs/formulation.md, \"Where the blend ends\")."],
+         "msms.multi_point = 4\nmsms.multi_point_off_angle = 15.0\nmsms.global_fallback = true\n"),
         (["MS-MS on the smooth (Hermite-axis) surface (docs/formulation.md (3.13)-(3.15)), off by",
           "default: the force dips at element ends of the chord surface."],
          'msms.surface = "hermite"\n'),
