@@ -66,6 +66,22 @@ std::string angle_file(const std::string& shape, const std::string& tag) {
   return scene_path("stress/crossing_angle/" + shape + "_" + tag + ".toml");
 }
 
+// The scene `text` (an MS-MS stress scene) with an [contact.msms] table of `keys` before
+// its [output] table.
+Scene with_msms_table(const std::string& text, const std::string& keys, const std::string& name) {
+  EXPECT_NE(text.find("[output]"), std::string::npos);
+  return parse_scene(replace_all(text, "[output]", "[contact.msms]\n" + keys + "\n[output]"), name);
+}
+
+// The scene `text` with its [contact] formulation MS-MS replaced by `formulation`.
+Scene with_formulation(const std::string& text, const std::string& formulation,
+                       const std::string& name) {
+  const std::string contact = "[contact]\nformulation = \"msms\"\n";
+  EXPECT_NE(text.find(contact), std::string::npos);
+  return parse_scene(
+      replace_all(text, contact, "[contact]\nformulation = \"" + formulation + "\"\n"), name);
+}
+
 // (7.4a): the crossing lies at L = 0.98 from both clamps for every angle, so the
 // closed-form force is the same for all of them; c = L³/(3 E I₁) + L/(k G A).
 TEST(StressScenesTest, CrossingAngleSweepHasOneClosedFormForEveryAngle) {
@@ -234,17 +250,12 @@ TEST(StressScenesTest, PenaltyBeyondDoublePrecisionFails) {
 // elliptic section gives 80.02 N against line-to-line's 80.03 N.
 TEST(StressScenesTest, ParallelCantileversWithRingPointsCarryTheLineToLineForce) {
   const std::string text = read_text(angle_file("circular", "0deg"));
-  const std::string contact = "[contact]\nformulation = \"msms\"\n";
-  ASSERT_NE(text.find(contact), std::string::npos);
   const PressRun single = press(parse_scene(text, "circular_0deg.toml"));
   EXPECT_FALSE(single.result.converged);
-  const PressRun rings = press(
-      parse_scene(replace_all(text, "[output]", "[contact.msms]\nmulti_point = 4\n\n[output]"),
-                  "circular_0deg_rings.toml"));
+  const PressRun rings =
+      press(with_msms_table(text, "multi_point = 4\n", "circular_0deg_rings.toml"));
   ASSERT_TRUE(rings.result.converged) << rings.result.failure;
-  const PressRun line =
-      press(parse_scene(replace_all(text, contact, "[contact]\nformulation = \"line_to_line\"\n"),
-                        "circular_0deg_ltl.toml"));
+  const PressRun line = press(with_formulation(text, "line_to_line", "circular_0deg_ltl.toml"));
   ASSERT_TRUE(line.result.converged) << line.result.failure;
   EXPECT_GT(rings.force_on_a.norm(), 100.0);
   EXPECT_NEAR(rings.force_on_a.norm(), line.force_on_a.norm(), 2e-3 * line.force_on_a.norm());
@@ -262,22 +273,16 @@ TEST(StressScenesTest, ParallelCantileversWithRingPointsCarryTheLineToLineForce)
 // 139 019 N).
 TEST(StressScenesTest, TwistedPairToHalfATurnNeedsRingPointsUpToItsHelixAngle) {
   const std::string text = read_text(scene_path("stress/twisted_pair/twist_180deg.toml"));
-  const auto with_msms = [&](const std::string& table, const std::string& name) {
-    return parse_scene(replace_all(text, "[output]", "[contact.msms]\n" + table + "\n[output]"),
-                       name);
-  };
-  const PressRun narrow = press(with_msms("multi_point = 4\n", "twist_180deg_rings.toml"));
+  const PressRun narrow =
+      press(with_msms_table(text, "multi_point = 4\n", "twist_180deg_rings.toml"));
   EXPECT_FALSE(narrow.result.converged);
   EXPECT_NE(narrow.result.failure.find("no convergence"), std::string::npos)
       << narrow.result.failure;
-  const PressRun wide = press(
-      with_msms("multi_point = 4\nmulti_point_off_angle = 15.0\n", "twist_180deg_wide_blend.toml"));
+  const PressRun wide = press(with_msms_table(
+      text, "multi_point = 4\nmulti_point_off_angle = 15.0\n", "twist_180deg_wide_blend.toml"));
   ASSERT_TRUE(wide.result.converged) << wide.result.failure;
   EXPECT_EQ(wide.result.bisections, 0);
-  const std::string contact = "[contact]\nformulation = \"msms\"\n";
-  ASSERT_NE(text.find(contact), std::string::npos);
-  const PressRun line = press(parse_scene(
-      replace_all(text, contact, "[contact]\nformulation = \"line_to_line\"\n"), "twist_ltl.toml"));
+  const PressRun line = press(with_formulation(text, "line_to_line", "twist_ltl.toml"));
   ASSERT_TRUE(line.result.converged) << line.result.failure;
   EXPECT_GT(line.force_on_a.norm(), 1e5);
   EXPECT_NEAR(wide.force_on_a.norm(), line.force_on_a.norm(), 0.03 * line.force_on_a.norm());
@@ -290,19 +295,15 @@ TEST(StressScenesTest, TwistedPairToHalfATurnNeedsRingPointsUpToItsHelixAngle) {
 TEST(StressScenesTest, FlatFacesAtTenDegreesNeedTheBlendToEndBelowTen) {
   const std::string path = scene_path("stress/flat_faces/n10_10deg.toml");
   const std::string text = read_text(path);
-  const auto with_msms = [&](const std::string& table, const std::string& name) {
-    return parse_scene(replace_all(text, "[output]", "[contact.msms]\n" + table + "\n[output]"),
-                       name);
-  };
-  const PressRun narrow = press(with_msms("multi_point = 4\n", "n10_10deg_rings.toml"));
+  const PressRun narrow = press(with_msms_table(text, "multi_point = 4\n", "n10_10deg_rings.toml"));
   ASSERT_TRUE(narrow.result.converged) << narrow.result.failure;
   const double closed_form =
       crossing_cantilevers_force(crossing_cantilevers(read_scene(path)), 1e8);
   // Measured 330.02 N against 329.30 N: the point sits off the faces' middle, which
   // moves the load on the cantilevers (at 90° the difference is 3.9 %).
   EXPECT_NEAR(narrow.force_on_a.norm(), closed_form, 5e-3 * closed_form);
-  const PressRun wide = press(
-      with_msms("multi_point = 4\nmulti_point_off_angle = 15.0\n", "n10_10deg_wide_blend.toml"));
+  const PressRun wide = press(with_msms_table(
+      text, "multi_point = 4\nmulti_point_off_angle = 15.0\n", "n10_10deg_wide_blend.toml"));
   EXPECT_FALSE(wide.result.converged);
   EXPECT_NE(wide.result.failure.find("not_converged for a pair in contact"), std::string::npos)
       << wide.result.failure;
