@@ -366,13 +366,13 @@ json make_run_record(const SuiteRun& run, const fs::path& run_dir, const RunProc
     }
   }
 
-  // The crossing cantilevers' closed form with the penalty the formulation used.
+  // The crossing cantilevers' closed form (7.4d) with the penalty the formulation used.
   record["analytic_force"] = nullptr;
   if (run.compared_to.kind == "analytic" && run.scene_model && summary) {
     if (const std::optional<double> penalty = penalty_used(*summary)) {
       try {
         record["analytic_force"] =
-            crossing_cantilevers_force(crossing_cantilevers(*run.scene_model), *penalty);
+            crossing_cantilevers_contact(crossing_cantilevers(*run.scene_model), *penalty).force;
       } catch (const std::invalid_argument&) {
         // not applicable: left blank (the suite reader checked the scene as written)
       }

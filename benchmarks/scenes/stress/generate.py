@@ -209,11 +209,13 @@ def crossing_scene(*, name, description, what, theta_deg, a, b, n, length, free_
         ]
     elif theta_deg > 0.0 and reference:
         lines += [
-            f"Closed form (7.4), any θ > 0: c = L³/(3 E I₁) + L/(k G A), c_A = {c:.6e},",
+            f"Closed form (7.4) to leading order, any θ > 0: c = L³/(3 E I₁) + L/(k G A), c_A = {c:.6e},",
             f"c_B = {c_b:.6e} m/N,",
             f"F = δ₀/(c_A + c_B + 1/ε) = {force:.6g} N with ε = {penalty:g} N/m",
             f"(beam stiffness k = 3 E I₁/L³ = {3.0 * E * inertia_1 / length**3:.4g} N/m, ε/k = "
             f"{penalty * length**3 / (3.0 * E * inertia_1):.3g}).",
+            "The harness compares with (7.4d), the same beams with the contact point where the",
+            "bending slopes move it off the crossing (docs/formulation.md).",
         ]
     elif theta_deg == 0.0:
         lines += [

@@ -1,0 +1,168 @@
+// The crossing cantilevers' reference with the contact point off the crossing
+// (docs/formulation.md (7.4b)–(7.4d), benchmarks/harness/analytic.hpp):
+//  - at small angles it is the leading-order closed form (7.4);
+//  - for circles at 90° its point and force are the first-order estimates worked by
+//    hand from the bending slopes and the section radius;
+//  - MS-MS, which finds the closest point of the deformed superelliptic surfaces,
+//    agrees with it where (7.4) is off by percents: flat faces (n = 10, 20) at 90°,
+//    whose contact moves towards a corner of the faces' overlap;
+//  - a penalty ≤ 0 is rejected.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "beams/static_solver.hpp"
+#include "benchmarks/harness/analytic.hpp"
+#include "benchmarks/harness/scene.hpp"
+#include "formulations/contact_factory.hpp"
+
+#include "tests/test_support.hpp"
+
+namespace bc {
+namespace {
+
+struct Press {
+  SolveResult result;
+  Vec3 force_on_a = Vec3::Zero();  ///< resultant contact force at the last sub-step
+  Vec3 point_a = Vec3::Zero();     ///< contact point on A of the largest force
+};
+
+Press press(const Scene& scene) {
+  const std::unique_ptr<ContactFormulation> contact =
+      make_contact_formulation(scene.model, scene.contact);
+  EXPECT_NE(contact, nullptr);
+  Press run;
+  ModelState state = initial_state(scene.model);
+  SolveObserver observer;
+  observer.on_substep = [&](const SubstepRecord&, const ModelState&,
+                            const std::vector<NodeReaction>&) {
+    run.force_on_a = Vec3::Zero();
+    double largest = 0.0;
+    for (const ContactReport& report : contact->reports()) {
+      run.force_on_a += report.force_on_a;
+      if (report.force_on_a.norm() > largest) {
+        largest = report.force_on_a.norm();
+        run.point_a = report.point_a;
+      }
+    }
+  };
+  run.result = solve_static(scene.model, state, contact.get(), observer);
+  return run;
+}
+
+Scene stress_scene(const std::string& name) {
+  return read_scene(scene_path("stress/" + name + ".toml"));
+}
+
+TEST(CrossingContactTest, AtSmallAnglesItIsTheLeadingOrderForm) {
+  for (const char* name : {"crossing_angle/circular_1deg", "crossing_angle/elliptic_1deg",
+                           "crossing_angle/circular_0p1deg"}) {
+    SCOPED_TRACE(name);
+    const CrossingCantilevers g = crossing_cantilevers(stress_scene(name));
+    const CrossingContact contact = crossing_cantilevers_contact(g, 1e8);
+    const double leading = crossing_cantilevers_force(g, 1e8);
+    EXPECT_NEAR(contact.force, leading, 1e-7 * leading);
+    EXPECT_NEAR(contact.axial_a, g.length_a, 1e-6);
+    EXPECT_NEAR(contact.axial_b, g.length_b, 1e-6);
+    EXPECT_LT(std::abs(contact.lateral_a), 1e-6);
+  }
+}
+
+// At 90° (t_A = e_x, t_B = e_y) the tilt of the gap is F (s_A, s_B) with the axial
+// slopes s = L²/(2 E I₁) + 1/(2 k G A) at the load points; a circle of radius R
+// balances it at the lateral offsets y_A = −R F s_B, y_B = R F s_A (its slope is y/R),
+// so each beam is loaded |y| nearer its clamp: to first order the compliance drops by
+// c'(L) (|y_A| + |y_B|), c'(L) = L²/(E I₁) + 1/(k G A), and each section's top lies
+// y²/(2R) below its ridge there, which takes y²/R off the overlap δ₀.
+TEST(CrossingContactTest, CirclesAtNinetyDegreesMoveByRadiusTimesSlope) {
+  const Scene scene = stress_scene("crossing_angle/circular_90deg");
+  const CrossingCantilevers g = crossing_cantilevers(scene);
+  const double penalty = 1e8;
+  const CrossingContact contact = crossing_cantilevers_contact(g, penalty);
+  const double leading = crossing_cantilevers_force(g, penalty);
+  const CrossingCantilever& a = g.beam_a;
+  const double radius = a.a;
+  const double slope = g.length_a * g.length_a / (2.0 * a.bending) + 0.5 / a.shear;
+  const double offset = radius * leading * slope;
+  EXPECT_NEAR(contact.lateral_a, -offset, 1e-3 * offset);
+  EXPECT_NEAR(contact.lateral_b, offset, 1e-3 * offset);
+  EXPECT_NEAR(contact.axial_a, g.length_a - offset, 1e-3 * offset);
+  EXPECT_NEAR(contact.axial_b, g.length_b - offset, 1e-3 * offset);
+  const double derivative = g.length_a * g.length_a / a.bending + 1.0 / a.shear;
+  const double relative =
+      derivative * 2.0 * offset / (g.compliance_a + g.compliance_b + 1.0 / penalty) -
+      offset * offset / radius / g.overlap;
+  EXPECT_NEAR(contact.force / leading - 1.0, relative, 0.02 * relative);
+  EXPECT_GT(relative, 4e-5);
+}
+
+// Flat faces at 90°: the bending slopes tilt A's top and B's bottom against each other,
+// and the closest point moves to where the faint rounding of the n = 10 or 20 section
+// balances the tilt, about half-way to a corner of the faces' overlap; (7.4) misses
+// this by 4 and 6 %, MS-MS finds it.
+TEST(CrossingContactTest, MsmsFindsTheFlatFacesContactOffTheCrossing) {
+  for (const auto& [name, leading_off] :
+       {std::pair{"flat_faces/n10_90deg", 0.035}, std::pair{"flat_faces/n20_90deg", 0.055}}) {
+    SCOPED_TRACE(name);
+    const Scene scene = stress_scene(name);
+    const CrossingCantilevers g = crossing_cantilevers(scene);
+    const CrossingContact contact = crossing_cantilevers_contact(g, 1e8);
+    const double leading = crossing_cantilevers_force(g, 1e8);
+    EXPECT_GT(contact.force / leading - 1.0, leading_off);
+    const Press run = press(scene);
+    ASSERT_TRUE(run.result.converged) << run.result.failure;
+    const double force = -run.force_on_a.z();
+    EXPECT_NEAR(force, contact.force, 5e-4 * contact.force) << "(7.4): " << leading;
+    EXPECT_NEAR(run.point_a.x(), contact.point.x(), 1e-3);
+    EXPECT_NEAR(run.point_a.y(), contact.point.y(), 1e-3);
+  }
+}
+
+// Every scene the suites compare against the closed form has a solution of (7.4d),
+// for the penalties they run; at angles ≤ 10° of the circular and elliptic sweeps it
+// differs from (7.4) by less than 10⁻⁵, at 90° by more (the tilt grows as sin(θ/2)).
+TEST(CrossingContactTest, SolvesForEverySceneTheSuitesCompareWithIt) {
+  int scenes = 0;
+  for (const char* suite : {"stress", "validation", "accuracy", "default"}) {
+    const std::string text =
+        read_text(std::string(BEAMCONTACT_SOURCE_DIR "/benchmarks/suites/") + suite + ".toml");
+    std::size_t at = 0;
+    while ((at = text.find("[[reference]]\nscene = \"", at)) != std::string::npos) {
+      at += 23;
+      const std::string name = text.substr(at, text.find('"', at) - at);
+      const std::size_t next = text.find("[[reference]]", at);
+      if (text.substr(at, next - at).find("analytic = \"crossing_cantilevers\"") ==
+          std::string::npos) {
+        continue;
+      }
+      SCOPED_TRACE(std::string(suite) + ": " + name);
+      ++scenes;
+      const CrossingCantilevers g = crossing_cantilevers(read_scene(scene_path(name)));
+      for (const double penalty : {1e3, 1e8, 1e12}) {
+        const double leading = crossing_cantilevers_force(g, penalty);
+        double force = 0.0;
+        EXPECT_NO_THROW(force = crossing_cantilevers_contact(g, penalty).force);
+        EXPECT_TRUE(std::isfinite(force) && force > 0.0) << force;
+        const bool small_angle_sweep = name.find("crossing_angle/") != std::string::npos &&
+                                       name.find("90deg") == std::string::npos &&
+                                       name.find("30deg") == std::string::npos;
+        if (small_angle_sweep) {
+          EXPECT_NEAR(force, leading, 1e-5 * leading);
+        }
+      }
+    }
+  }
+  EXPECT_GE(scenes, 30);
+}
+
+TEST(CrossingContactTest, RejectsANonPositivePenalty) {
+  const CrossingCantilevers g = crossing_cantilevers(stress_scene("crossing_angle/circular_90deg"));
+  EXPECT_THROW(crossing_cantilevers_contact(g, 0.0), std::invalid_argument);
+  EXPECT_THROW(crossing_cantilevers_contact(g, -1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace bc
