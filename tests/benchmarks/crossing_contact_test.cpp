@@ -6,10 +6,13 @@
 //  - MS-MS, which finds the closest point of the deformed superelliptic surfaces,
 //    agrees with it where (7.4) is off by percents: flat faces (n = 10, 20) at 90°,
 //    whose contact moves towards a corner of the faces' overlap;
+//  - MS-MS agrees with it on crossings of other sections, angles, meshes and penalties
+//    than the repository's scenes (a fixed set drawn once at random);
 //  - a penalty ≤ 0 is rejected.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -156,6 +159,79 @@ TEST(CrossingContactTest, SolvesForEverySceneTheSuitesCompareWithIt) {
     }
   }
   EXPECT_GE(scenes, 30);
+}
+
+// A crossing-cantilever scene of the stress scenes' form (benchmarks/scenes/stress/
+// generate.py, crossing_scene): A along x over 1.2 m, B at `degrees` in plan with its
+// clamp on the far side, both crossing at 0.98 m from their clamps, the given section
+// and mesh, an initial gap of 2 mm and B's clamp pushed down by 2 mm + `overlap`.
+struct Crossing {
+  double degrees, a, b, n;
+  int elements;
+  double overlap, penalty;
+};
+
+Scene crossing_scene(const Crossing& c) {
+  const double pi = std::acos(-1.0);
+  const double theta = c.degrees * pi / 180.0;
+  const double length = 0.98, total = 1.2, z = 2.0 * c.b + 0.002;
+  const double tx = -std::cos(theta), ty = std::sin(theta);
+  const double sx = length - length * tx, sy = -length * ty;
+  char text[2048];
+  std::snprintf(text, sizeof text,
+                "[scene]\nname = \"crossing\"\n\n"
+                "[[material]]\nname = \"steel\"\nE = 2e11\nnu = 0.3\n\n"
+                "[[section]]\nname = \"s\"\na = %.17g\nb = %.17g\nn = %.17g\nshear_factor = 0.9\n\n"
+                "[[beam]]\nname = \"A\"\nstart = [0.0, 0.0, 0.0]\nend = [%.17g, 0.0, 0.0]\n"
+                "elements = %d\nelement_type = \"quadratic\"\nsection = \"s\"\n"
+                "material = \"steel\"\nb_axis = [0.0, 0.0, 1.0]\n\n"
+                "[[beam]]\nname = \"B\"\nstart = [%.17g, %.17g, %.17g]\n"
+                "end = [%.17g, %.17g, %.17g]\nelements = %d\nelement_type = \"quadratic\"\n"
+                "section = \"s\"\nmaterial = \"steel\"\nb_axis = [0.0, 0.0, 1.0]\n\n"
+                "[[support]]\nnode = \"A.start\"\ndofs = \"all\"\n\n"
+                "[[support]]\nnode = \"B.start\"\ndofs = \"all\"\ndriven = true\n\n"
+                "[solver]\nmax_iterations = 20\n\n"
+                "[[step]]\nname = \"press\"\nend_time = 1.0\nsubsteps = 4\nadaptive = true\n"
+                "max_bisections = 3\n  [[step.motion]]\n  node = \"B.start\"\n"
+                "  displacement = [0.0, 0.0, %.17g]\n\n"
+                "[contact]\nformulation = \"msms\"\npenalty = %.17g\n\n[output]\nvtk = false\n",
+                c.a, c.b, c.n, total, c.elements, sx, sy, z, sx + total * tx, sy + total * ty, z,
+                c.elements, -(0.002 + c.overlap), c.penalty);
+  return parse_scene(text, "crossing.toml");
+}
+
+// Drawn once from n ∈ {2, …, 12}, a/b from 1/3 to 3, θ log-uniform in [1°, 90°],
+// 12 to 45 elements, δ₀ from 0.3 to 2 mm, ε from 10⁷ to 10⁹ N/m, and kept where MS-MS
+// converges (its failures there are near-parallel flat sections, θ ≤ 4°): tall and
+// flat sections, 6.6° to 85°. The two flat ones (a/b ≈ 1.8 and 2.9, n = 12) are 2 %
+// above (7.4).
+TEST(CrossingContactTest, MsmsAgreesOnOtherSectionsAnglesAndMeshes) {
+  const Crossing cases[] = {
+      {40.27, 0.0387, 0.0693, 3.0, 12, 0.000922, 1e7},
+      {6.56, 0.0222, 0.0657, 4.0, 30, 0.000558, 1e8},
+      {73.66, 0.0202, 0.01153, 12.0, 30, 0.001106, 1e7},
+      {59.81, 0.0396, 0.088, 6.0, 30, 0.001659, 1e7},
+      {14.28, 0.019, 0.0567, 8.0, 45, 0.001671, 1e7},
+      {51.64, 0.027, 0.0093, 12.0, 30, 0.001869, 1e7},
+      {68.55, 0.0226, 0.0181, 8.0, 30, 0.000543, 1e7},
+      {19.95, 0.037, 0.0689, 8.0, 45, 0.00178, 1e9},
+      {38.78, 0.0377, 0.0151, 2.0, 12, 0.001705, 1e9},
+      {77.97, 0.0154, 0.008, 4.0, 45, 0.00199, 1e8},
+  };
+  for (const Crossing& c : cases) {
+    SCOPED_TRACE("θ = " + std::to_string(c.degrees) + "°, n = " + std::to_string(c.n) +
+                 ", a = " + std::to_string(c.a) + ", b = " + std::to_string(c.b));
+    const Scene scene = crossing_scene(c);
+    const CrossingCantilevers g = crossing_cantilevers(scene);
+    const double reference = crossing_cantilevers_contact(g, c.penalty).force;
+    const Press run = press(scene);
+    ASSERT_TRUE(run.result.converged) << run.result.failure;
+    EXPECT_NEAR(-run.force_on_a.z(), reference, 5e-4 * reference)
+        << "(7.4): " << crossing_cantilevers_force(g, c.penalty);
+    if (c.n == 12.0) {
+      EXPECT_GT(reference / crossing_cantilevers_force(g, c.penalty), 1.01);
+    }
+  }
 }
 
 TEST(CrossingContactTest, RejectsANonPositivePenalty) {
