@@ -56,6 +56,9 @@ CrossingCantilever cantilever_in_plan(const Model& model, const Beam& beam, cons
   c.bending = material.youngs_modulus * section.inertia_1();
   c.shear = section.shear_area() * material.shear_modulus();
   c.torsion = material.shear_modulus() * section.torsion_constant();
+  c.length = (model.nodes[beam.nodes.back()].reference_position -
+              model.nodes[beam.nodes.front()].reference_position)
+                 .norm();
   return c;
 }
 
@@ -251,25 +254,30 @@ CrossingContact crossing_cantilevers_contact(const CrossingCantilevers& geometry
     settled_force = at.next[2];
     return Eigen::Vector2d((at.next.head<2>() - at_u).cwiseQuotient(scale));
   };
+  auto require_on_beams = [&](const Eigen::Vector2d& at_u) {
+    if (!(at_u[0] > 0.0 && at_u[0] < geometry.beam_a.length && at_u[1] > 0.0 &&
+          at_u[1] < geometry.beam_b.length)) {
+      throw std::invalid_argument(
+          "the contact point off the crossing (7.4d) lies beyond a beam's clamp or end");
+    }
+  };
   Eigen::Vector2d r = residual(u, force);
-  double last_step = std::numeric_limits<double>::infinity();  // scaled
+  auto solution = [&](int iterations) {
+    const ContactIterate at = settle(u, force);
+    require_on_beams(u);
+    CrossingContact contact;
+    contact.force = at.next[2];
+    contact.point = at.point;
+    contact.axial_a = at.next[0];
+    contact.axial_b = at.next[1];
+    contact.lateral_a = at.lateral_a;
+    contact.lateral_b = at.lateral_b;
+    contact.iterations = iterations;
+    return contact;
+  };
   constexpr int kMaxIterations = 50;
   for (int iteration = 0; iteration <= kMaxIterations && r.allFinite(); ++iteration) {
-    // Converged: the residual at round-off, or a full Newton step from the last iterate
-    // below it (at small angles the residual's floor is the point's round-off times 1/sin θ).
-    if (r.lpNorm<Eigen::Infinity>() <= 1e-13 || last_step <= 1e-14) {
-      const ContactIterate at = settle(u, force);
-      if (!(u[0] > 0.0 && u[1] > 0.0 && at.next[2] > 0.0)) break;
-      CrossingContact contact;
-      contact.force = at.next[2];
-      contact.point = at.point;
-      contact.axial_a = at.next[0];
-      contact.axial_b = at.next[1];
-      contact.lateral_a = at.lateral_a;
-      contact.lateral_b = at.lateral_b;
-      contact.iterations = iteration;
-      return contact;
-    }
+    if (r.lpNorm<Eigen::Infinity>() <= 1e-13) return solution(iteration);
     Eigen::Matrix2d jacobian;
     for (int j = 0; j < 2; ++j) {
       Eigen::Vector2d shifted = u;
@@ -278,12 +286,21 @@ CrossingContact crossing_cantilevers_contact(const CrossingCantilevers& geometry
       jacobian.col(j) = (residual(shifted, shifted_force) - r) / 1e-7;
     }
     const Eigen::Vector2d scaled_step = jacobian.partialPivLu().solve(-r);
+    // A full Newton step below round-off: converged (at small angles the residual's
+    // floor is the point's round-off times 1/sin θ, above 10⁻¹³).
+    if (scaled_step.lpNorm<Eigen::Infinity>() <= 1e-14) return solution(iteration);
     const Eigen::Vector2d step = scaled_step.cwiseProduct(scale);
-    // Backtracking: halve the step until the scaled residual decreases.
+    // Backtracking: halve the step until the scaled residual decreases; if no step
+    // down to 2⁻²⁰ of Newton's does, there is no solution this iteration finds.
     double length = 1.0, trial_force = force;
     Eigen::Vector2d trial = u + step, trial_r = residual(trial, trial_force);
-    while (!(trial_r.norm() < r.norm()) && length > 1e-6) {
+    while (!(trial_r.norm() < r.norm())) {
       length *= 0.5;
+      if (length < 1e-6) {
+        throw std::invalid_argument(
+            "the contact point off the crossing (7.4d) was not found (no Newton step "
+            "reduces its residual)");
+      }
       trial = u + length * step;
       trial_force = force;
       trial_r = residual(trial, trial_force);
@@ -291,7 +308,8 @@ CrossingContact crossing_cantilevers_contact(const CrossingCantilevers& geometry
     u = trial;
     r = trial_r;
     force = trial_force;
-    last_step = scaled_step.lpNorm<Eigen::Infinity>();
+    require_on_beams(u);
+    if (!(force > 0.0)) break;
   }
   throw std::invalid_argument(
       "the contact point off the crossing (7.4d) was not found (no Newton convergence)");

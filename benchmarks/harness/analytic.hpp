@@ -36,6 +36,7 @@ struct CrossingCantilever {
   double bending = 0.0;                     ///< E I₁ [N m²]
   double shear = 0.0;                       ///< k G A [N]
   double torsion = 0.0;                     ///< G J [N m²]
+  double length = 0.0;                      ///< clamp → free end [m]
 };
 
 struct CrossingCantilevers {
@@ -68,7 +69,8 @@ double crossing_cantilevers_force(const CrossingCantilevers& geometry, double pe
 
 /// The contact point and force of (7.4b)–(7.4d) for a point penalty ε [N/m] > 0.
 /// Throws std::invalid_argument if the system has no solution its Newton iteration
-/// finds (the harness then leaves the reference blank).
+/// finds, or only one with the point beyond a beam's end (the harness then leaves the
+/// reference blank).
 CrossingContact crossing_cantilevers_contact(const CrossingCantilevers& geometry, double penalty);
 
 }  // namespace bc

@@ -8,7 +8,8 @@
 //    whose contact moves towards a corner of the faces' overlap;
 //  - MS-MS agrees with it on crossings of other sections, angles, meshes and penalties
 //    than the repository's scenes (a fixed set drawn once at random);
-//  - a penalty ≤ 0 is rejected.
+//  - a point beyond the beams (clamps on the same side at 0.1°) and a penalty ≤ 0 are
+//    rejected.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -234,7 +235,21 @@ TEST(CrossingContactTest, MsmsAgreesOnOtherSectionsAnglesAndMeshes) {
   }
 }
 
-TEST(CrossingContactTest, RejectsANonPositivePenalty) {
+// With both clamps on the same side the slopes add up and the point moves by about
+// 2 φ h/θ² (docs/formulation.md): at 0.1° that is beyond the beams, which (7.4d) says
+// rather than answer; a penalty ≤ 0 is rejected too.
+TEST(CrossingContactTest, RejectsWhatItCannotAnswer) {
+  const CrossingCantilevers same_side =
+      crossing_cantilevers(stress_scene("crossing_angle/same_side_circular_0p1deg"));
+  try {
+    crossing_cantilevers_contact(same_side, 1e8);
+    ADD_FAILURE() << "the point of the same-side crossing at 0.1° is not on the beams";
+  } catch (const std::invalid_argument& error) {
+    const std::string what = error.what();
+    EXPECT_TRUE(what.find("beyond") != std::string::npos ||
+                what.find("not found") != std::string::npos)
+        << what;
+  }
   const CrossingCantilevers g = crossing_cantilevers(stress_scene("crossing_angle/circular_90deg"));
   EXPECT_THROW(crossing_cantilevers_contact(g, 0.0), std::invalid_argument);
   EXPECT_THROW(crossing_cantilevers_contact(g, -1.0), std::invalid_argument);
