@@ -246,7 +246,8 @@ const Cell& SuiteTable::at(std::size_t row, std::string_view column) const {
 /// (how its local problems ended, and the equivalent radius it used for a section
 /// that is not a circle), or, without a reference, the contact the closed form predicts
 /// or another formulation found on the same scene (`peer_contacts`: the most active
-/// contacts of any run of the scene). Empty when none applies.
+/// contacts of any run of the scene), or, against the closed form, that it saw a
+/// section that is not a circle as one. Empty when none applies.
 std::string contact_remark(const json& record, const json* reference, double peer_contacts);
 
 /// The remark, followed by how many attempts the tunnelling guard rejected
@@ -283,6 +284,14 @@ std::string contact_remark(const json& record, const json* reference, double pee
   if (reference == nullptr && active && *active <= 0.0 && peer_contacts > 0.0) {
     return "no contact found (another formulation has up to " +
            std::to_string(static_cast<long long>(peer_contacts)) + " on this scene)";
+  }
+  // Compared with the closed form (7.4d), which has the true (superelliptic) section, a
+  // method that sees the section as a circle differs from it by that alone.
+  const std::string radius_used =
+      text_at(object_at(summary, "contact_settings"), "equivalent_radius_used");
+  constexpr std::string_view kUsed = "yes: ";
+  if (reference == nullptr && analytic && radius_used.rfind(kUsed, 0) == 0) {
+    return radius_used.substr(kUsed.size()) + " (the closed form has the true section)";
   }
   if (reference == nullptr) return "";
   const std::optional<double> reference_active =

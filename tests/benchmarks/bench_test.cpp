@@ -1002,6 +1002,35 @@ TEST(BenchCommandTest, TheRemarkCountsTunnellingRejections) {
   EXPECT_EQ(rows[0].at("remark"), "1 attempts rejected by the tunnelling guard");
 }
 
+// Against the closed form (7.4d), which has the true section, the remark says when a
+// method saw a non-circular section as a circle: point-to-point on the flat faces
+// (n = 20) at 90°, 5.8 % off, and not MS-MS, which has the section.
+TEST(BenchCommandTest, TheRemarkNamesACircleSeenForAnotherSection) {
+  const BenchSandbox sandbox;
+  sandbox.scene("tiny/flat.toml",
+                read_text(kSource / "benchmarks/scenes/stress/flat_faces/n20_90deg.toml"));
+  sandbox.suite("flat",
+                "[[runs]]\nscenes = [\"tiny/flat.toml\"]\nformulations = [\"msms\", "
+                "\"point_to_point\"]\n[[reference]]\nscene = \"tiny/flat.toml\"\n"
+                "analytic = \"crossing_cantilevers\"\n");
+  const CliRun run = sandbox.run({"bench", "flat", "--no-figures"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const auto rows = read_runs_csv(sandbox.work() / "results/flat/runs.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.at("formulation"));
+    if (row.at("formulation") == "msms") {
+      EXPECT_EQ(row.at("remark"), "");
+      EXPECT_LT(std::stod(row.at("force_error")), 2e-4);
+    } else {
+      EXPECT_EQ(row.at("remark"),
+                "non-circular sections seen as circles of radius min (the closed form has the "
+                "true section)");
+      EXPECT_GT(std::stod(row.at("force_error")), 0.05);
+    }
+  }
+}
+
 TEST(BenchCommandTest, TablesAndFiguresAreWrittenWithoutNaN) {
   const BenchSandbox sandbox;
   const CliRun run = sandbox.run({"bench", "tiny", "--jobs", "2"});
