@@ -6,6 +6,8 @@
 //  - MS-MS, which finds the closest point of the deformed superelliptic surfaces,
 //    agrees with it where (7.4) is off by percents: flat faces (n = 10, 20) at 90°,
 //    whose contact moves towards a corner of the faces' overlap;
+//  - with the clamps on one side the point moves far off the crossing (0.1 m at 3°,
+//    F 30 % above (7.4)), and MS-MS follows it;
 //  - MS-MS agrees with it on crossings of other sections, angles, meshes and penalties
 //    than the repository's scenes (a fixed set drawn once at random);
 //  - a point beyond the beams (clamps on the same side at 0.1°) and a penalty ≤ 0 are
@@ -30,8 +32,9 @@ namespace {
 
 struct Press {
   SolveResult result;
-  Vec3 force_on_a = Vec3::Zero();  ///< resultant contact force at the last sub-step
-  Vec3 point_a = Vec3::Zero();     ///< contact point on A of the largest force
+  Vec3 force_on_a =
+      Vec3::Zero();             ///< resultant contact force on A at the last sub-step (F: its norm)
+  Vec3 point_a = Vec3::Zero();  ///< contact point on A of the largest force
 };
 
 Press press(const Scene& scene) {
@@ -118,7 +121,7 @@ TEST(CrossingContactTest, MsmsFindsTheFlatFacesContactOffTheCrossing) {
     EXPECT_GT(contact.force / leading - 1.0, leading_off);
     const Press run = press(scene);
     ASSERT_TRUE(run.result.converged) << run.result.failure;
-    const double force = -run.force_on_a.z();
+    const double force = run.force_on_a.norm();
     EXPECT_NEAR(force, contact.force, 5e-4 * contact.force) << "(7.4): " << leading;
     EXPECT_NEAR(run.point_a.x(), contact.point.x(), 1e-3);
     EXPECT_NEAR(run.point_a.y(), contact.point.y(), 1e-3);
@@ -126,8 +129,9 @@ TEST(CrossingContactTest, MsmsFindsTheFlatFacesContactOffTheCrossing) {
 }
 
 // Every scene the suites compare against the closed form has a solution of (7.4d),
-// for the penalties they run; at angles ≤ 10° of the circular and elliptic sweeps it
-// differs from (7.4) by less than 10⁻⁵, at 90° by more (the tilt grows as sin(θ/2)).
+// for the penalties they run; at angles ≤ 10° of the circular and elliptic sweeps with
+// the clamps on opposite sides it differs from (7.4) by less than 10⁻⁵, at 90° by more
+// (the tilt grows as sin(θ/2)); with the clamps on the same side it grows as θ falls.
 TEST(CrossingContactTest, SolvesForEverySceneTheSuitesCompareWithIt) {
   int scenes = 0;
   for (const char* suite : {"stress", "validation", "accuracy", "default"}) {
@@ -151,6 +155,7 @@ TEST(CrossingContactTest, SolvesForEverySceneTheSuitesCompareWithIt) {
         EXPECT_NO_THROW(force = crossing_cantilevers_contact(g, penalty).force);
         EXPECT_TRUE(std::isfinite(force) && force > 0.0) << force;
         const bool small_angle_sweep = name.find("crossing_angle/") != std::string::npos &&
+                                       name.find("same_side") == std::string::npos &&
                                        name.find("90deg") == std::string::npos &&
                                        name.find("30deg") == std::string::npos;
         if (small_angle_sweep) {
@@ -201,6 +206,24 @@ Scene crossing_scene(const Crossing& c) {
   return parse_scene(text, "crossing.toml");
 }
 
+// With both clamps on one side the two slopes add up and do not cancel as θ falls:
+// at 3° the elliptic crossing's point lies 0.1 m before the crossing and F is 30 %
+// above (7.4); MS-MS follows it.
+TEST(CrossingContactTest, MsmsFollowsThePointFarOffTheCrossingWithTheClampsOnOneSide) {
+  for (const auto& [name, above] : {std::pair{"crossing_angle/same_side_elliptic_3deg", 0.2},
+                                    std::pair{"crossing_angle/same_side_elliptic_10deg", 0.01},
+                                    std::pair{"crossing_angle/same_side_circular_10deg", 0.005}}) {
+    SCOPED_TRACE(name);
+    const Scene scene = stress_scene(name);
+    const CrossingCantilevers g = crossing_cantilevers(scene);
+    const double reference = crossing_cantilevers_contact(g, 1e8).force;
+    EXPECT_GT(reference / crossing_cantilevers_force(g, 1e8) - 1.0, above);
+    const Press run = press(scene);
+    ASSERT_TRUE(run.result.converged) << run.result.failure;
+    EXPECT_NEAR(run.force_on_a.norm(), reference, 2e-4 * reference);
+  }
+}
+
 // Drawn once from n ∈ {2, …, 12}, a/b from 1/3 to 3, θ log-uniform in [1°, 90°],
 // 12 to 45 elements, δ₀ from 0.3 to 2 mm, ε from 10⁷ to 10⁹ N/m, and kept where MS-MS
 // converges (its failures there are near-parallel flat sections, θ ≤ 4°): tall and
@@ -227,7 +250,7 @@ TEST(CrossingContactTest, MsmsAgreesOnOtherSectionsAnglesAndMeshes) {
     const double reference = crossing_cantilevers_contact(g, c.penalty).force;
     const Press run = press(scene);
     ASSERT_TRUE(run.result.converged) << run.result.failure;
-    EXPECT_NEAR(-run.force_on_a.z(), reference, 5e-4 * reference)
+    EXPECT_NEAR(run.force_on_a.norm(), reference, 5e-4 * reference)
         << "(7.4): " << crossing_cantilevers_force(g, c.penalty);
     if (c.n == 12.0) {
       EXPECT_GT(reference / crossing_cantilevers_force(g, c.penalty), 1.01);

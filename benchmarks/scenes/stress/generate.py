@@ -199,8 +199,9 @@ def crossing_scene(*, name, description, what, theta_deg, a, b, n, length, free_
         lines += [
             "B's clamp is on the same side as A's (the validation scene's B turned about the",
             "crossing): the slopes of the two deflected axes at the crossing add up, so for",
-            "small θ the closest point leaves the crossing (docs/formulation.md (7.4), \"Any",
-            "angle\") and (7.4) is no reference; the suite compares none.",
+            "small θ the closest point leaves the crossing by about 2 φ h/θ² (docs/formulation.md,",
+            "\"Contact point off the crossing\"). The suite compares with (7.4d), which follows it,",
+            "down to 3°; below, none.",
         ]
     elif same_side and theta_deg == 0.0:
         lines += [
@@ -276,7 +277,7 @@ def crossing_angle_scenes():
             write(path, text)
             scenes.append((path, theta > 0.0))
             # The validation scene's geometry (L_B = 0.74, 24 elements) turned about the
-            # crossing, B's clamp on A's side: a reference only at 90°.
+            # crossing, B's clamp on A's side.
             name = f"crossing_angle_same_side_{shape}_{angle_tag(theta)}"
             text, _ = crossing_scene(
                 name=name,
@@ -286,7 +287,8 @@ def crossing_angle_scenes():
                 penalty=1e8, substeps=4, solver=BOUNDED, same_side=(0.74, 24))
             path = STRESS / "crossing_angle" / f"same_side_{shape}_{angle_tag(theta)}.toml"
             write(path, text)
-            scenes.append((path, theta == 90.0))
+            # (7.4d) follows the point off the crossing down to 3° (docs/formulation.md).
+            scenes.append((path, theta >= 3.0))
     return scenes
 
 
