@@ -265,6 +265,11 @@ CrossingContact crossing_cantilevers_contact(const CrossingCantilevers& geometry
   auto solution = [&](int iterations) {
     const ContactIterate at = settle(u, force);
     require_on_beams(u);
+    if (!(at.next[2] > 0.0)) {
+      throw std::invalid_argument(
+          "the contact point off the crossing (7.4d) has no overlap left (the sections' "
+          "drop there exceeds δ₀)");
+    }
     CrossingContact contact;
     contact.force = at.next[2];
     contact.point = at.point;
