@@ -201,7 +201,7 @@ def crossing_scene(*, name, description, what, theta_deg, a, b, n, length, free_
             "crossing): the slopes of the two deflected axes at the crossing add up, so for",
             "small θ the closest point leaves the crossing by about 2 φ h/θ² (docs/formulation.md,",
             "\"Contact point off the crossing\"). The suite compares with (7.4d), which follows it,",
-            "down to 3°; below, none.",
+            "from 10° up; below, none.",
         ]
     elif same_side and theta_deg == 0.0:
         lines += [
@@ -287,8 +287,8 @@ def crossing_angle_scenes():
                 penalty=1e8, substeps=4, solver=BOUNDED, same_side=(0.74, 24))
             path = STRESS / "crossing_angle" / f"same_side_{shape}_{angle_tag(theta)}.toml"
             write(path, text)
-            # (7.4d) follows the point off the crossing down to 3° (docs/formulation.md).
-            scenes.append((path, theta >= 3.0))
+            # (7.4d) follows the point off the crossing to 10⁻⁴ from 10° up (docs/formulation.md).
+            scenes.append((path, theta >= 10.0))
     return scenes
 
 
