@@ -35,12 +35,10 @@ Vec3 straight_tangent(const Model& model, const Beam& beam) {
   return tangent;
 }
 
-/// L³/(3 E I₁) + L/(k G A) of a beam for a force along its section's b axis.
-double timoshenko_compliance(const Model& model, const Beam& beam, double length) {
-  const SuperellipseSection& section = model.sections[beam.section].section;
-  const Material& material = model.materials[beam.material];
-  return std::pow(length, 3) / (3.0 * material.youngs_modulus * section.inertia_1()) +
-         length / (section.shear_area() * material.shear_modulus());
+/// Timoshenko compliance at the load point of a cantilever loaded at u along its
+/// section's b axis, u³/(3 E I₁) + u/(k G A) ((7.4), (7.4b)).
+double deflection_at_load(const CrossingCantilever& c, double u) {
+  return u * u * u / (3.0 * c.bending) + u / c.shear;
 }
 
 CrossingCantilever cantilever_in_plan(const Model& model, const Beam& beam, const Vec3& clamp,
@@ -139,10 +137,10 @@ CrossingCantilevers crossing_cantilevers(const Scene& scene) {
   if (!(g.overlap > 0.0)) {
     throw std::invalid_argument("the push does not close the gap: no contact");
   }
-  g.compliance_a = timoshenko_compliance(model, a, g.length_a);
-  g.compliance_b = timoshenko_compliance(model, b, g.length_b);
   g.beam_a = cantilever_in_plan(model, a, clamp_a, tangent_a);
   g.beam_b = cantilever_in_plan(model, b, clamp_b, tangent_b);
+  g.compliance_a = deflection_at_load(g.beam_a, g.length_a);
+  g.compliance_b = deflection_at_load(g.beam_b, g.length_b);
   return g;
 }
 
@@ -154,11 +152,6 @@ double crossing_cantilevers_force(const CrossingCantilevers& geometry, double pe
 namespace {
 
 Eigen::Vector2d lateral_of(const Eigen::Vector2d& axis) { return {-axis.y(), axis.x()}; }
-
-/// Timoshenko deflection at the load point of a cantilever loaded at u (7.4b).
-double deflection_at_load(const CrossingCantilever& c, double u) {
-  return u * u * u / (3.0 * c.bending) + u / c.shear;
-}
 
 /// Drop of the section's top (or bottom) below its ridge at lateral offset y (7.4c),
 /// and its derivative.
