@@ -16,49 +16,20 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <stdexcept>
 #include <string>
 
-#include "beams/static_solver.hpp"
 #include "benchmarks/harness/analytic.hpp"
 #include "benchmarks/harness/scene.hpp"
-#include "formulations/contact_factory.hpp"
 
+#include "tests/support/scene_press.hpp"
 #include "tests/test_support.hpp"
 
 namespace bc {
 namespace {
 
-struct Press {
-  SolveResult result;
-  Vec3 force_on_a =
-      Vec3::Zero();             ///< resultant contact force on A at the last sub-step (F: its norm)
-  Vec3 point_a = Vec3::Zero();  ///< contact point on A of the largest force
-};
-
-Press press(const Scene& scene) {
-  const std::unique_ptr<ContactFormulation> contact =
-      make_contact_formulation(scene.model, scene.contact);
-  EXPECT_NE(contact, nullptr);
-  Press run;
-  ModelState state = initial_state(scene.model);
-  SolveObserver observer;
-  observer.on_substep = [&](const SubstepRecord&, const ModelState&,
-                            const std::vector<NodeReaction>&) {
-    run.force_on_a = Vec3::Zero();
-    double largest = 0.0;
-    for (const ContactReport& report : contact->reports()) {
-      run.force_on_a += report.force_on_a;
-      if (report.force_on_a.norm() > largest) {
-        largest = report.force_on_a.norm();
-        run.point_a = report.point_a;
-      }
-    }
-  };
-  run.result = solve_static(scene.model, state, contact.get(), observer);
-  return run;
-}
+using test_support::press;
+using test_support::ScenePress;
 
 Scene stress_scene(const std::string& name) {
   return read_scene(scene_path("stress/" + name + ".toml"));
@@ -119,7 +90,7 @@ TEST(CrossingContactTest, MsmsFindsTheFlatFacesContactOffTheCrossing) {
     const CrossingContact contact = crossing_cantilevers_contact(g, 1e8);
     const double leading = crossing_cantilevers_force(g, 1e8);
     EXPECT_GT(contact.force / leading - 1.0, leading_off);
-    const Press run = press(scene);
+    const ScenePress run = press(scene);
     ASSERT_TRUE(run.result.converged) << run.result.failure;
     const double force = run.force_on_a.norm();
     EXPECT_NEAR(force, contact.force, 5e-4 * contact.force) << "(7.4): " << leading;
@@ -218,7 +189,7 @@ TEST(CrossingContactTest, MsmsFollowsThePointFarOffTheCrossingWithTheClampsOnOne
     const CrossingCantilevers g = crossing_cantilevers(scene);
     const double reference = crossing_cantilevers_contact(g, 1e8).force;
     EXPECT_GT(reference / crossing_cantilevers_force(g, 1e8) - 1.0, above);
-    const Press run = press(scene);
+    const ScenePress run = press(scene);
     ASSERT_TRUE(run.result.converged) << run.result.failure;
     EXPECT_NEAR(run.force_on_a.norm(), reference, 2e-4 * reference);
   }
@@ -248,7 +219,7 @@ TEST(CrossingContactTest, MsmsAgreesOnOtherSectionsAnglesAndMeshes) {
     const Scene scene = crossing_scene(c);
     const CrossingCantilevers g = crossing_cantilevers(scene);
     const double reference = crossing_cantilevers_contact(g, c.penalty).force;
-    const Press run = press(scene);
+    const ScenePress run = press(scene);
     ASSERT_TRUE(run.result.converged) << run.result.failure;
     EXPECT_NEAR(run.force_on_a.norm(), reference, 5e-4 * reference)
         << "(7.4): " << crossing_cantilevers_force(g, c.penalty);

@@ -22,7 +22,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -31,36 +30,15 @@
 #include "beams/static_solver.hpp"
 #include "benchmarks/harness/analytic.hpp"
 #include "benchmarks/harness/scene.hpp"
-#include "formulations/contact_factory.hpp"
-#include "formulations/element_pair_contact.hpp"
 
+#include "tests/support/scene_press.hpp"
 #include "tests/test_support.hpp"
 
 namespace bc {
 namespace {
 
-struct PressRun {
-  SolveResult result;
-  Vec3 force_on_a = Vec3::Zero();        ///< resultant contact force at the last sub-step
-  std::vector<NewtonRecord> iterations;  ///< every Newton record of the run
-};
-
-PressRun press(const Scene& scene) {
-  const std::unique_ptr<ContactFormulation> contact =
-      make_contact_formulation(scene.model, scene.contact);
-  EXPECT_NE(contact, nullptr);
-  PressRun run;
-  ModelState state = initial_state(scene.model);
-  SolveObserver observer;
-  observer.on_iteration = [&](const NewtonRecord& record) { run.iterations.push_back(record); };
-  observer.on_substep = [&](const SubstepRecord&, const ModelState&,
-                            const std::vector<NodeReaction>&) {
-    run.force_on_a = Vec3::Zero();
-    for (const ContactReport& report : contact->reports()) run.force_on_a += report.force_on_a;
-  };
-  run.result = solve_static(scene.model, state, contact.get(), observer);
-  return run;
-}
+using test_support::press;
+using test_support::ScenePress;
 
 std::string angle_file(const std::string& shape, const std::string& tag) {
   return scene_path("stress/crossing_angle/" + shape + "_" + tag + ".toml");
@@ -191,7 +169,7 @@ double element_roundoff_floor(const Model& model) {
 // (2.25b) accepts; the force is the closed form's.
 TEST(StressScenesTest, PenaltyOneE12ConvergesAtTheRoundoffFloorWithTheClosedFormForce) {
   const Scene scene = read_scene(scene_path("stress/penalty/eps_1e12.toml"));
-  const PressRun run = press(scene);
+  const ScenePress run = press(scene);
   ASSERT_TRUE(run.result.converged) << run.result.failure;
   const double expected = crossing_cantilevers_force(crossing_cantilevers(scene), 1e12);
   EXPECT_NEAR(run.force_on_a.norm(), expected, 2e-3 * expected);
@@ -224,7 +202,7 @@ TEST(StressScenesTest, PenaltyOneE12CutShortDoesNotConverge) {
   text = replace_all(text, "max_iterations = 20", "max_iterations = 3");
   ASSERT_NE(text.find("max_bisections = 10"), std::string::npos);
   text = replace_all(text, "max_bisections = 10", "max_bisections = 0");
-  const PressRun run = press(parse_scene(text, "eps_1e12_cut_short.toml"));
+  const ScenePress run = press(parse_scene(text, "eps_1e12_cut_short.toml"));
   EXPECT_FALSE(run.result.converged);
   EXPECT_NE(run.result.failure.find("no convergence in 3 iterations"), std::string::npos)
       << run.result.failure;
@@ -238,7 +216,7 @@ TEST(StressScenesTest, PenaltyOneE12CutShortDoesNotConverge) {
 TEST(StressScenesTest, PenaltyBeyondDoublePrecisionFails) {
   std::string text = read_text(scene_path("stress/penalty/eps_1e12.toml"));
   text = replace_all(text, "penalty = 1000000000000.0", "penalty = 1e14");
-  const PressRun run = press(parse_scene(text, "eps_1e14.toml"));
+  const ScenePress run = press(parse_scene(text, "eps_1e14.toml"));
   EXPECT_FALSE(run.result.converged);
   EXPECT_NE(run.result.failure.find("no convergence"), std::string::npos) << run.result.failure;
 }
@@ -250,12 +228,12 @@ TEST(StressScenesTest, PenaltyBeyondDoublePrecisionFails) {
 // elliptic section gives 80.02 N against line-to-line's 80.03 N.
 TEST(StressScenesTest, ParallelCantileversWithRingPointsCarryTheLineToLineForce) {
   const std::string text = read_text(angle_file("circular", "0deg"));
-  const PressRun single = press(parse_scene(text, "circular_0deg.toml"));
+  const ScenePress single = press(parse_scene(text, "circular_0deg.toml"));
   EXPECT_FALSE(single.result.converged);
-  const PressRun rings =
+  const ScenePress rings =
       press(with_msms_table(text, "multi_point = 4\n", "circular_0deg_rings.toml"));
   ASSERT_TRUE(rings.result.converged) << rings.result.failure;
-  const PressRun line = press(with_formulation(text, "line_to_line", "circular_0deg_ltl.toml"));
+  const ScenePress line = press(with_formulation(text, "line_to_line", "circular_0deg_ltl.toml"));
   ASSERT_TRUE(line.result.converged) << line.result.failure;
   EXPECT_GT(rings.force_on_a.norm(), 100.0);
   EXPECT_NEAR(rings.force_on_a.norm(), line.force_on_a.norm(), 2e-3 * line.force_on_a.norm());
@@ -273,16 +251,16 @@ TEST(StressScenesTest, ParallelCantileversWithRingPointsCarryTheLineToLineForce)
 // 139 019 N).
 TEST(StressScenesTest, TwistedPairToHalfATurnNeedsRingPointsUpToItsHelixAngle) {
   const std::string text = read_text(scene_path("stress/twisted_pair/twist_180deg.toml"));
-  const PressRun narrow =
+  const ScenePress narrow =
       press(with_msms_table(text, "multi_point = 4\n", "twist_180deg_rings.toml"));
   EXPECT_FALSE(narrow.result.converged);
   EXPECT_NE(narrow.result.failure.find("no convergence"), std::string::npos)
       << narrow.result.failure;
-  const PressRun wide = press(with_msms_table(
+  const ScenePress wide = press(with_msms_table(
       text, "multi_point = 4\nmulti_point_off_angle = 15.0\n", "twist_180deg_wide_blend.toml"));
   ASSERT_TRUE(wide.result.converged) << wide.result.failure;
   EXPECT_EQ(wide.result.bisections, 0);
-  const PressRun line = press(with_formulation(text, "line_to_line", "twist_ltl.toml"));
+  const ScenePress line = press(with_formulation(text, "line_to_line", "twist_ltl.toml"));
   ASSERT_TRUE(line.result.converged) << line.result.failure;
   EXPECT_GT(line.force_on_a.norm(), 1e5);
   EXPECT_NEAR(wide.force_on_a.norm(), line.force_on_a.norm(), 0.03 * line.force_on_a.norm());
@@ -295,14 +273,15 @@ TEST(StressScenesTest, TwistedPairToHalfATurnNeedsRingPointsUpToItsHelixAngle) {
 TEST(StressScenesTest, FlatFacesAtTenDegreesNeedTheBlendToEndBelowTen) {
   const std::string path = scene_path("stress/flat_faces/n10_10deg.toml");
   const std::string text = read_text(path);
-  const PressRun narrow = press(with_msms_table(text, "multi_point = 4\n", "n10_10deg_rings.toml"));
+  const ScenePress narrow =
+      press(with_msms_table(text, "multi_point = 4\n", "n10_10deg_rings.toml"));
   ASSERT_TRUE(narrow.result.converged) << narrow.result.failure;
   const double closed_form =
       crossing_cantilevers_force(crossing_cantilevers(read_scene(path)), 1e8);
   // Measured 330.02 N against 329.30 N: the point sits off the faces' middle, which
   // moves the load on the cantilevers (at 90° the difference is 3.9 %).
   EXPECT_NEAR(narrow.force_on_a.norm(), closed_form, 5e-3 * closed_form);
-  const PressRun wide = press(with_msms_table(
+  const ScenePress wide = press(with_msms_table(
       text, "multi_point = 4\nmulti_point_off_angle = 15.0\n", "n10_10deg_wide_blend.toml"));
   EXPECT_FALSE(wide.result.converged);
   EXPECT_NE(wide.result.failure.find("not_converged for a pair in contact"), std::string::npos)
@@ -318,12 +297,12 @@ TEST(StressScenesTest, AlternatingContactWithHalfTheSubstepsNeedsTheLineSearch) 
   Scene scene = read_scene(scene_path("stress/alternating/case2_substeps_half.toml"));
   ASSERT_EQ(scene.contact.formulation, "msms");
   ASSERT_TRUE(scene.model.solver.line_search);
-  const PressRun searched = press(scene);
+  const ScenePress searched = press(scene);
   ASSERT_TRUE(searched.result.converged) << searched.result.failure;
   EXPECT_EQ(searched.result.bisections, 0);
   EXPECT_GE(searched.result.line_search_shortened, 1);
   scene.model.solver.line_search = false;
-  const PressRun full = press(scene);
+  const ScenePress full = press(scene);
   EXPECT_FALSE(full.result.converged);
   EXPECT_NEAR(full.result.final_time, 1.06, 1e-9);
   EXPECT_NE(full.result.failure.find("no convergence"), std::string::npos) << full.result.failure;
