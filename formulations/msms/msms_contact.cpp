@@ -43,6 +43,10 @@ MsmsSettings read_msms_settings(const Model&, const ContactSettings& settings,
   // (6.5)); the manager decides which pair carries them.
   msms.local.zeta_tolerance = kPossibleNeighbourZeta;
   msms.multi_point.points = reader.integer_in("multi_point", msms.multi_point.points, 0, 64);
+  msms.multi_point.face_points =
+      reader.integer_in("face_points", msms.multi_point.face_points, 0, 256);
+  msms.multi_point.face_min_exponent = reader.number_in(
+      "face_points_min_exponent", msms.multi_point.face_min_exponent, 2.0, 1e6, true, true);
   msms.multi_point.full_angle_deg = reader.number_in(
       "multi_point_full_angle", msms.multi_point.full_angle_deg, 0.0, 45.0, false, true);
   msms.multi_point.off_angle_deg = reader.number_in(
@@ -50,6 +54,12 @@ MsmsSettings read_msms_settings(const Model&, const ContactSettings& settings,
   msms.surface = reader.choice("surface", "chord", {"chord", "hermite"}) == "hermite"
                      ? MsmsSurface::hermite
                      : MsmsSurface::chord;
+  if (msms.multi_point.face_points > 0 && !msms.multi_point.enabled()) {
+    reader.fail("face_points",
+                "expected multi_point > 0 (face points replace the ring points), got "
+                "face_points = " +
+                    std::to_string(msms.multi_point.face_points) + " with multi_point = 0");
+  }
   if (!(msms.multi_point.off_angle_deg > msms.multi_point.full_angle_deg)) {
     reader.fail("multi_point_off_angle",
                 "expected an angle [deg] larger than multi_point_full_angle (" +
@@ -107,7 +117,8 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
   end_node_dofs(model, pair.element_a, out.dofs, 0);
   end_node_dofs(model, pair.element_b, out.dofs, 12);
   const MsmsMultiPointOptions& multi_point = settings_.multi_point;
-  out.histories.assign(1 + multi_point.points, ContactPointHistory{});
+  out.histories.assign(1 + multi_point.points * std::max(1, multi_point.face_points),
+                       ContactPointHistory{});
   if (!multi_point.enabled()) {
     static const MsmsBlend single_point_only{};
     evaluate_single_point(a, b, previous, single_point_only, with_tangent, out);
@@ -194,6 +205,11 @@ void MsmsContact::evaluate_ring_points(const ElementSurfaceNodes& a, const Eleme
   const int points = settings_.multi_point.points;
   const double weight = 1.0 / points;
   MsmsPairResult result;
+  if (settings_.multi_point.face_points > 0 &&
+      a.section->n() >= settings_.multi_point.face_min_exponent) {
+    evaluate_face_points(a, b, previous, blend, with_tangent, out);
+    return;
+  }
   for (int k = 0; k < points; ++k) {
     const int slot = 1 + k;
     const double zeta_a = msms_ring_zeta(k, points);
@@ -231,6 +247,63 @@ void MsmsContact::evaluate_ring_points(const ElementSurfaceNodes& a, const Eleme
   }
 }
 
+void MsmsContact::evaluate_face_points(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
+                                       const std::vector<ContactPointHistory>& previous,
+                                       const MsmsBlend& blend, bool with_tangent,
+                                       PairEvaluation& out) {
+  const int rings = settings_.multi_point.points;
+  const int per_ring = settings_.multi_point.face_points;
+  const double ring_weight = 1.0 / rings;
+  const std::vector<double> face_weights = msms_face_point_weights(*a.section, per_ring);
+  MsmsPairResult result;
+  for (int k = 0; k < rings; ++k) {
+    const double zeta_a = msms_ring_zeta(k, rings);
+    const Eigen::Vector4d ring_start = msms_ring_initial_guess(a, b, zeta_a);
+    if (std::abs(ring_start[2]) > 1.0 + kRingProjectionSlack) {
+      bool any_history = false;
+      for (int j = 0; j < per_ring; ++j) {
+        const int slot = 1 + k * per_ring + j;
+        any_history =
+            any_history || (slot < static_cast<int>(previous.size()) && previous[slot].valid);
+      }
+      if (!any_history) continue;
+    }
+    for (int j = 0; j < per_ring; ++j) {
+      const int slot = 1 + k * per_ring + j;
+      const double theta_a = msms_face_point_theta(j, per_ring);
+      const bool has_history = slot < static_cast<int>(previous.size()) && previous[slot].valid;
+      const bool was_active = has_history && previous[slot].active;
+      const Eigen::Vector4d start =
+          has_history ? coordinates_of(previous[slot]) : Eigen::Vector4d::Zero();
+      msms_face_point_kernel(a, b, settings_.penalty.value, zeta_a, theta_a, start, has_history,
+                             settings_.local, with_tangent, result);
+      const MsmsLocalSolution& local = result.local;
+      out.count_local_problem(local.status, local.iterations);
+      ContactPointHistory& history = out.histories[slot];
+      if (local.status == LocalStatus::not_converged) {
+        if (has_history) history = previous[slot];
+        if (was_active) {
+          out.fail("face point " + std::to_string(k) + "." + std::to_string(j) +
+                   ": local problem not_converged for a point in contact");
+        }
+        continue;
+      }
+      store_coordinates(local.c, history);
+      history.valid = true;
+      history.active = result.active;
+      if (!result.active) continue;
+      const double share = ring_weight * face_weights[j];
+      scale_into_blend(blend.weight * share, share * blend.gradient, share * blend.hessian,
+                       with_tangent, result);
+      ContactPointContribution& contribution = out.add_contribution(slot);
+      contribution.identity = static_cast<std::uint64_t>(slot);
+      contribution.may_duplicate = false;
+      contribution.overshoot = 0.0;
+      fill_report(result, contribution, with_tangent);
+    }
+  }
+}
+
 std::optional<ContactPointHistory> MsmsContact::transfer_history(const ContactPointHistory& exit,
                                                                  int side_a, int side_b,
                                                                  bool swapped) const {
@@ -265,7 +338,9 @@ FormulationEntry msms_formulation_entry() {
       "superellipse n ≥ 2 (circle, ellipse, near-rectangle)",
       "all; near-parallel pairs act on one point (reported near_parallel) unless "
       "multi_point is set",
-      "1; with multi_point = K, K ring points below multi_point_off_angle (blended)", "N/m"};
+      "1; with multi_point = K, K ring points below multi_point_off_angle (blended); with "
+      "face_points = M, K M face points on flat sections",
+      "N/m"};
   entry.setting_keys = {"penalty",
                         "local_tolerance",
                         "local_max_iterations",
@@ -274,6 +349,8 @@ FormulationEntry msms_formulation_entry() {
                         "multi_point",
                         "multi_point_full_angle",
                         "multi_point_off_angle",
+                        "face_points",
+                        "face_points_min_exponent",
                         "surface"};
   bind_formulation<MsmsContact>(entry, &read_msms_settings);
   return entry;

@@ -18,6 +18,8 @@
 // carries K ring points on A (point slots 1 … K, identities 1 … K, never deduplicated:
 // each belongs to the pair whose B it projects onto), blended with the single point
 // (slot 0) by λ; at and below multi_point_full_angle the single point is not evaluated.
+// With face_points = M on a flat section of A (n ≥ face_points_min_exponent), ring k is
+// carried by M face points instead (slots 1 + k M + j, (5.17)).
 #pragma once
 
 #include "formulations/element_pair_contact.hpp"
@@ -49,7 +51,7 @@ struct MsmsSettings {
 
 /// Read [contact.msms] (keys: penalty, local_tolerance, local_max_iterations,
 /// global_fallback, global_evaluations, multi_point, multi_point_full_angle,
-/// multi_point_off_angle, surface).
+/// multi_point_off_angle, face_points, face_points_min_exponent, surface).
 MsmsSettings read_msms_settings(const Model& model, const ContactSettings& settings,
                                 const SettingsReader& reader);
 
@@ -79,6 +81,11 @@ class MsmsContact final : public ElementPairContact {
                              const MsmsBlend& blend, bool with_tangent, PairEvaluation& out);
   /// The ring points (slots 1 … K), each scaled by λ w_k (5.16).
   void evaluate_ring_points(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
+                            const std::vector<ContactPointHistory>& previous,
+                            const MsmsBlend& blend, bool with_tangent, PairEvaluation& out);
+
+  /// The face points of every ring (slots 1 + k M + j), each scaled by λ w_k ω_j (5.17).
+  void evaluate_face_points(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
                             const std::vector<ContactPointHistory>& previous,
                             const MsmsBlend& blend, bool with_tangent, PairEvaluation& out);
 

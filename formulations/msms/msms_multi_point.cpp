@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include "formulations/msms/msms_global_search.hpp"
 #include "formulations/msms/msms_local_problem_internal.hpp"
@@ -445,6 +446,146 @@ void msms_ring_pair_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNod
       hs_inverse = hs.fullPivLu().inverse();
     }
     h_inverse.bottomRightCorner<3, 3>() = d.asDiagonal() * hs_inverse * d.asDiagonal();
+  }
+  internal::msms_penalty_response(surface_a, surface_b, ev, penalty, h_inverse, with_tangent,
+                                  out.residual, out.tangent, out.energy, out.force_on_a,
+                                  out.moment_on_a_about_axis_point);
+}
+
+namespace {
+
+// Newton on the two free coordinates y = [ζ_B, θ_B] of a face point (5.17): the
+// projection of the fixed point Γ_A(ζ_a, θ_a) on B's surface, r_y = 0 with the free
+// block of H, each step bounded and kept only while it reduces the scaled residual.
+bool polish_face_point(const RingContext& ctx, Vec4& c, int& iterations, MsmsLocalEvaluation& ev) {
+  ev = internal::evaluate_msms_local(ctx.a, ctx.b, c);
+  const auto scaled_residual = [](const MsmsLocalEvaluation& e) {
+    return internal::msms_column_scaling(e)
+        .tail<2>()
+        .cwiseProduct(e.residual.tail<2>())
+        .cwiseAbs()
+        .maxCoeff();
+  };
+  for (int it = 0; it < ctx.options.max_iterations; ++it) {
+    const double current = scaled_residual(ev);
+    if (!std::isfinite(current)) return false;
+    if (current <= residual_tolerance(ctx, ev)) return true;
+    const Eigen::Vector2d d = internal::msms_column_scaling(ev).tail<2>();
+    const Eigen::Matrix2d hs =
+        d.asDiagonal() * ev.hessian.bottomRightCorner<2, 2>() * d.asDiagonal();
+    Eigen::Vector2d step =
+        -d.cwiseProduct(hs.fullPivLu().solve(d.cwiseProduct(ev.residual.tail<2>())));
+    const double ratio =
+        std::max({1.0, std::abs(step[0]) / kMaxZetaStep, std::abs(step[1]) / kMaxThetaStep});
+    step /= ratio;
+    if (!step.allFinite()) return false;
+    bool accepted = false;
+    double t = 1.0;
+    for (int k = 0; k < kMaxBacktracks; ++k, t *= 0.5) {
+      Vec4 trial = c;
+      trial.tail<2>() += t * step;
+      trial = wrapped(trial);
+      const MsmsLocalEvaluation trial_ev = internal::evaluate_msms_local(ctx.a, ctx.b, trial);
+      if (scaled_residual(trial_ev) < current) {
+        c = trial;
+        ev = trial_ev;
+        accepted = true;
+        break;
+      }
+    }
+    ++iterations;
+    if (!accepted) return scaled_residual(ev) <= residual_tolerance(ctx, ev);
+    if (std::abs(c[2]) > kZetaEscape) return false;
+  }
+  return scaled_residual(ev) <= residual_tolerance(ctx, ev);
+}
+
+MsmsLocalSolution solve_face_point(const RingContext& ctx, double zeta_a, double theta_a,
+                                   const Vec4& start, bool start_valid, MsmsLocalEvaluation& ev) {
+  MsmsLocalSolution out;
+  Vec4 c;
+  if (start_valid && start.allFinite() && std::abs(start[2]) <= 1.0 + kMaxZetaStep) {
+    c = Vec4(zeta_a, theta_a, start[2], start[3]);
+  } else {
+    const SurfaceProjection projection =
+        project_on_surface(ctx.b, ctx.a.position(zeta_a, theta_a), 1.0 + kMaxZetaStep);
+    c = Vec4(zeta_a, theta_a, projection.zeta, projection.theta);
+  }
+  c = wrapped(c);
+  int iterations = 0;
+  const bool solved = polish_face_point(ctx, c, iterations, ev);
+  out.c = c;
+  out.iterations = iterations;
+  out.point_a = ev.a.position;
+  out.point_b = ev.b.position;
+  out.normal_a = BeamSurface::outward_normal(ev.a);
+  out.normal_b = BeamSurface::outward_normal(ev.b);
+  out.gap = ev.g.dot(out.normal_b);
+  const double g_norm = ev.g.norm();
+  out.normal = g_norm > 0.0 ? Vec3((out.gap >= 0.0 ? 1.0 : -1.0) * ev.g / g_norm) : -out.normal_a;
+  const Eigen::Vector2d d = internal::msms_column_scaling(ev).tail<2>();
+  const Eigen::Matrix2d hs = d.asDiagonal() * ev.hessian.bottomRightCorner<2, 2>() * d.asDiagonal();
+  const Eigen::Vector2d lambda =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(hs, Eigen::EigenvaluesOnly).eigenvalues();
+  out.negative_hessian_eigenvalues = static_cast<int>((lambda.array() < 0.0).count());
+  out.near_parallel_measure = lambda.cwiseAbs().minCoeff();
+  out.residual_converged = solved && ev.g.allFinite() && out.normal_b.allFinite();
+  const bool inside = c[2] >= -1.0 && c[2] < 1.0;
+  if (!out.residual_converged || out.negative_hessian_eigenvalues > 0) {
+    out.status = LocalStatus::not_converged;
+  } else if (!inside) {
+    out.status = LocalStatus::outside_element;
+  } else {
+    out.status = LocalStatus::converged;
+  }
+  out.in_contact = out.status == LocalStatus::converged && out.gap < 0.0 &&
+                   internal::msms_point_inside_section(ctx.b, c[2], ev.a.position);
+  return out;
+}
+
+}  // namespace
+
+double msms_face_point_theta(int j, int points) {
+  return 2.0 * std::numbers::pi * (j + 0.5) / points;
+}
+
+std::vector<double> msms_face_point_weights(const SuperellipseSection& section, int points) {
+  std::vector<double> weights(points);
+  double perimeter = 0.0;
+  for (int j = 0; j < points; ++j) {
+    weights[j] = section.point(msms_face_point_theta(j, points)).c1.norm();
+    perimeter += weights[j];
+  }
+  for (double& weight : weights) weight *= 4.0 / perimeter;
+  return weights;
+}
+
+void msms_face_point_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
+                            double penalty, double zeta_a, double theta_a,
+                            const Eigen::Vector4d& start, bool start_valid,
+                            const MsmsLocalOptions& options, bool with_tangent,
+                            MsmsPairResult& out) {
+  const BeamSurface surface_a(a);
+  const BeamSurface surface_b(b);
+  const RingContext ctx{surface_a, surface_b, options,
+                        internal::msms_section_size(surface_a, surface_b)};
+  MsmsLocalEvaluation ev;
+  out.local = solve_face_point(ctx, zeta_a, theta_a, start, start_valid, ev);
+  out.active = out.local.in_contact;
+  out.energy = 0.0;
+  out.force_on_a.setZero();
+  out.moment_on_a_about_axis_point.setZero();
+  out.tangent.setZero();
+  if (!out.active) {
+    out.residual.setZero();
+    return;
+  }
+  Mat4 h_inverse = Mat4::Zero();
+  if (with_tangent) {
+    const Eigen::Vector2d d = internal::msms_column_scaling(ev).tail<2>();
+    const Eigen::Matrix2d hs =
+        d.asDiagonal() * ev.hessian.bottomRightCorner<2, 2>() * d.asDiagonal();
+    h_inverse.bottomRightCorner<2, 2>() = d.asDiagonal() * hs.inverse() * d.asDiagonal();
   }
   internal::msms_penalty_response(surface_a, surface_b, ev, penalty, h_inverse, with_tangent,
                                   out.residual, out.tangent, out.energy, out.force_on_a,

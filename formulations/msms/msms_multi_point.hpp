@@ -18,7 +18,17 @@
 // and since λ depends on the end-node positions, its gradient and Hessian enter every
 // contribution's residual and tangent (5.16): C² in the DOFs, so Newton stays quadratic
 // across the switch. Units: angles in degrees in the options, ζ dimensionless, θ in rad.
+//
+// Face points (off unless face_points = M > 0; (5.17)): on a flat-faced section (n ≥
+// face_points_min_exponent) a ring's deepest point jumps across the face as the faces'
+// relative tilt changes sign, so its torsional response has no bounded derivative. Such a
+// ring is carried instead by M fixed points Γ_A(ζ_k, θ_j) of its section curve, each
+// projected on B's surface (two unknowns), acting while inside B, with weight w_k ω_j
+// (ω_j: the point's share of the perimeter, times 4): a penalty per unit area across the
+// face.
 #pragma once
+
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -28,11 +38,14 @@
 
 namespace bc {
 
-/// [contact.msms] multi_point, multi_point_full_angle, multi_point_off_angle.
+/// [contact.msms] multi_point, multi_point_full_angle, multi_point_off_angle, face_points,
+/// face_points_min_exponent.
 struct MsmsMultiPointOptions {
   int points = 0;               ///< ring points per element pair K; 0: off (single point)
   double full_angle_deg = 2.0;  ///< chord angle at and below which only ring points act
   double off_angle_deg = 5.0;   ///< chord angle at and above which only the single point acts
+  int face_points = 0;          ///< face points per ring M; 0: each ring acts on its deepest point
+  double face_min_exponent = 8.0;  ///< face points only where A's section has n ≥ this
   bool enabled() const { return points > 0; }
 };
 
@@ -72,6 +85,24 @@ MsmsLocalSolution solve_msms_ring_point(const ElementSurfaceNodes& a, const Elem
 void msms_ring_pair_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
                            double penalty, double zeta_a, const Eigen::Vector4d& start,
                            const MsmsLocalOptions& options, bool with_tangent, MsmsPairResult& out);
+
+/// θ_j = 2π (j + ½)/M of face point j of M on A's section (5.17).
+double msms_face_point_theta(int j, int points);
+
+/// ω_j of the M face points (5.17): each point's share of the section's perimeter (midpoint
+/// rule in θ), times 4, so that one face of a square carries weight 1 (the force of one
+/// point when it penetrates uniformly). Σ_j ω_j = 4.
+std::vector<double> msms_face_point_weights(const SuperellipseSection& section, int points);
+
+/// Penalty response of one face point (5.17), unweighted: the fixed point Γ_A(ζ_a, θ_a)
+/// projected on B's surface (two unknowns [ζ_B, θ_B], from `start` if `start_valid`, else
+/// from the projection in B's section plane), acting while inside B with ζ_B ∈ [−1, 1);
+/// the tangent has the sensitivity of [ζ_B, θ_B] only.
+void msms_face_point_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
+                            double penalty, double zeta_a, double theta_a,
+                            const Eigen::Vector4d& start, bool start_valid,
+                            const MsmsLocalOptions& options, bool with_tangent,
+                            MsmsPairResult& out);
 
 /// One contribution scaled into the blend (5.16): with its share σ (1 − λ for the single
 /// point, λ w_k for ring point k) and σ's gradient and Hessian, the residual becomes

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 namespace bc {
 namespace {
@@ -289,6 +290,198 @@ TEST(MsmsMultiPointFormulationTest, UniformParallelPenetrationCarriesOnePointsFo
   EXPECT_EQ(evaluate.reports().size(), 7u);
   EXPECT_NEAR(total.z(), -kPenalty * 0.004 * 7.0 / 8.0, 1e-9 * kPenalty * 0.004);
   EXPECT_NEAR(total.head<2>().norm(), 0.0, 1e-9);
+}
+
+// ---- Face points (5.17) ----
+
+TEST(MsmsFacePointTest, WeightsShareThePerimeterAndOneFaceOfASquareCarriesOne) {
+  for (const SuperellipseSection& section :
+       {SuperellipseSection(0.05, 0.05, 2.0), SuperellipseSection(0.08, 0.04, 2.0),
+        SuperellipseSection(0.05, 0.05, 20.0)}) {
+    const std::vector<double> weights = msms_face_point_weights(section, 32);
+    double total = 0.0;
+    for (double w : weights) total += w;
+    EXPECT_NEAR(total, 4.0, 1e-12) << section.n();
+  }
+  // Circle: every point carries 4/M.
+  for (double w : msms_face_point_weights(SuperellipseSection(0.05, 0.05, 2.0), 32)) {
+    EXPECT_NEAR(w, 4.0 / 32.0, 1e-12);
+  }
+  // Near-square n = 20: the top face (θ between π/4 and 3π/4) carries 1; the ellipse 2:1
+  // puts more than a quarter of the perimeter on its long sides (θ near ±π/2).
+  const std::vector<double> square =
+      msms_face_point_weights(SuperellipseSection(0.05, 0.05, 20.0), 32);
+  const std::vector<double> ellipse =
+      msms_face_point_weights(SuperellipseSection(0.08, 0.04, 2.0), 32);
+  double top_square = 0.0, top_ellipse = 0.0;
+  for (int j = 0; j < 32; ++j) {
+    const double theta = msms_face_point_theta(j, 32);
+    if (theta > kPi / 4.0 && theta < 3.0 * kPi / 4.0) {
+      top_square += square[j];
+      top_ellipse += ellipse[j];
+    }
+  }
+  EXPECT_NEAR(top_square, 1.0, 1e-12);
+  EXPECT_GT(top_ellipse, 1.2);
+}
+
+TEST(MsmsFacePointTest, ParallelPrismsHaveTheExactGapAtEveryFacePoint) {
+  // Parallel straight prisms, B above A. Circles: the gap of A's point p is its distance
+  // to B's axis minus R, exactly. Near-square n = 20: points on A's top face within half
+  // the face of its middle lie −depth below B's bottom face (to (x/a)ⁿ b/n ≈ 2e-9 m).
+  const double depth = 0.004;
+  {
+    const SuperellipseSection circle(0.05, 0.05, 2.0);
+    const Pair pair = near_parallel_pair(circle, 0.0, depth, 0.0, nullptr);
+    const Vec3 axis_b(0.0, 0.0, 2.0 * circle.b() - depth);
+    int acting = 0;
+    for (int j = 0; j < 32; ++j) {
+      MsmsPairResult r;
+      msms_face_point_kernel(pair.a, pair.b, kPenalty, 0.25, msms_face_point_theta(j, 32),
+                             Eigen::Vector4d::Zero(), false, MsmsLocalOptions{}, false, r);
+      const Vec3 p = r.local.point_a;
+      const double exact = std::hypot(p.y() - axis_b.y(), p.z() - axis_b.z()) - circle.a();
+      if (exact < -1e-9) {
+        ASSERT_TRUE(r.active) << j << " " << to_string(r.local.status);
+        EXPECT_NEAR(r.local.gap, exact, 1e-12) << j;
+        EXPECT_NEAR(r.energy, 0.5 * kPenalty * exact * exact, 1e-9 * kPenalty * exact * exact);
+        ++acting;
+      } else if (exact > 1e-9) {
+        EXPECT_FALSE(r.active) << j;
+      }
+    }
+    // A's point at φ from its top lies inside B when cos φ > (2R − depth)/(2R) = 0.96,
+    // φ < 16.3°: the two points at φ = ±5.6° of the 32 (spacing 11.25°).
+    EXPECT_EQ(acting, 2);
+  }
+  {
+    const SuperellipseSection square(0.05, 0.05, 20.0);
+    const Pair pair = near_parallel_pair(square, 0.0, depth, 0.0, nullptr);
+    int acting = 0;
+    for (int j = 0; j < 32; ++j) {
+      const double theta = msms_face_point_theta(j, 32);
+      MsmsPairResult r;
+      msms_face_point_kernel(pair.a, pair.b, kPenalty, -0.25, theta, Eigen::Vector4d::Zero(), false,
+                             MsmsLocalOptions{}, false, r);
+      if (std::abs(r.local.point_a.y()) <= 0.5 * square.a() && r.local.point_a.z() > 0.0) {
+        ASSERT_TRUE(r.active) << j << " " << to_string(r.local.status);
+        EXPECT_NEAR(r.local.gap, -depth, 1e-8) << j;
+        EXPECT_NEAR(r.local.point_b.y(), r.local.point_a.y(), 1e-8) << j;
+        ++acting;
+      }
+      if (r.local.point_a.z() < 0.0) {
+        EXPECT_FALSE(r.active) << j;
+      }
+    }
+    EXPECT_EQ(acting, 4);  // tan θ ≤ 1/2 on the top face: θ − π/2 = ±5.6°, ±16.9°
+  }
+}
+
+// The face-point kernel at the pair perturbed by δ, re-solved from `start` every time.
+test_support::Evaluator face_point_evaluator(const Pair& pair, double zeta, double theta,
+                                             const Eigen::Vector4d& start) {
+  return [&pair, zeta, theta, start](const Eigen::VectorXd& delta, bool with_tangent) {
+    const Pair p = perturbed(pair, delta);
+    MsmsPairResult r;
+    msms_face_point_kernel(p.a, p.b, kPenalty, zeta, theta, start, true, MsmsLocalOptions{},
+                           with_tangent, r);
+    EXPECT_TRUE(r.active) << to_string(r.local.status);
+    return test_support::Evaluated{r.energy, r.residual, r.tangent};
+  };
+}
+
+TEST(MsmsFacePointTest, ResidualAndTangentMatchFiniteDifferences) {
+  std::mt19937 rng(29);
+  int checked = 0;
+  for (const SuperellipseSection& section :
+       {SuperellipseSection(0.05, 0.05, 2.0), SuperellipseSection(0.07, 0.04, 2.0),
+        SuperellipseSection(0.05, 0.06, 3.0), SuperellipseSection(0.05, 0.05, 20.0)}) {
+    for (double angle : {0.0, 0.7, 3.0}) {
+      const Pair pair = near_parallel_pair(section, angle, 0.006, 0.1, &rng);
+      for (double zeta : {-0.25, 0.25}) {
+        // The point of A's top facing B, and one a little aside of it.
+        for (double theta : {0.5 * kPi, 0.5 * kPi + 0.15}) {
+          MsmsPairResult base;
+          msms_face_point_kernel(pair.a, pair.b, kPenalty, zeta, theta, Eigen::Vector4d::Zero(),
+                                 false, MsmsLocalOptions{}, true, base);
+          ASSERT_TRUE(base.active)
+              << section.n() << " " << angle << " " << zeta << " " << to_string(base.local.status);
+          ASSERT_EQ(base.local.status, LocalStatus::converged);
+          const test_support::DerivativeErrors errors =
+              test_support::check_derivatives(face_point_evaluator(pair, zeta, theta, base.local.c),
+                                              Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-7));
+          EXPECT_LT(errors.residual, 1e-6)
+              << section.n() << " " << angle << " " << zeta << ": " << errors.worst_residual;
+          EXPECT_LT(errors.tangent, 1e-6)
+              << section.n() << " " << angle << " " << zeta << ": " << errors.worst;
+          EXPECT_LT(errors.asymmetry, 1e-10);
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 48);
+}
+
+TEST(MsmsFacePointTest, TangentWithoutTheProjectionSensitivityIsWrong) {
+  // The check above can fail: the tangent with the H_yy⁻¹ term of (5.14) left out.
+  std::mt19937 rng(5);
+  const SuperellipseSection section(0.05, 0.05, 20.0);
+  const Pair pair = near_parallel_pair(section, 0.7, 0.006, 0.1, &rng);
+  MsmsPairResult base;
+  msms_face_point_kernel(pair.a, pair.b, kPenalty, 0.25, 0.5 * kPi, Eigen::Vector4d::Zero(), false,
+                         MsmsLocalOptions{}, true, base);
+  ASSERT_TRUE(base.active);
+  const test_support::Evaluator exact = face_point_evaluator(pair, 0.25, 0.5 * kPi, base.local.c);
+  const test_support::Evaluator crippled = [&](const Eigen::VectorXd& delta, bool with_tangent) {
+    test_support::Evaluated e = exact(delta, with_tangent);
+    if (with_tangent) {
+      e.tangent.block<3, 3>(0, 12).setZero();
+      e.tangent.block<3, 3>(12, 0).setZero();
+    }
+    return e;
+  };
+  const test_support::DerivativeErrors errors =
+      test_support::check_derivatives(crippled, Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-7));
+  EXPECT_GT(errors.tangent, 1e-3);
+}
+
+// Face points through the contact layer: near-square sections (n = 20) at 1° (face points
+// only) and at 12° within a blend from 11° to 15° (face points and the single point).
+TEST(MsmsFacePointTest, PairEvaluationMatchesFiniteDifferencesWithFacePoints) {
+  for (double angle : {1.0, 12.0}) {
+    const test_support::CrossingPair pair{
+        .formulation = "msms",
+        .angle_deg = angle,
+        .n = 20.0,
+        .overlap = 0.004,
+        .table =
+            "multi_point = 4\nface_points = 16\nmulti_point_full_angle = 11.0\n"
+            "multi_point_off_angle = 15.0"};
+    const test_support::PairCheck check = test_support::check_formulation_pair(pair);
+    int face = 0;
+    for (const ContactReport& report : check.reports) face += report.point > 0 ? 1 : 0;
+    EXPECT_GE(face, 4) << angle;
+    EXPECT_EQ(check.reports.size() - face, angle < 11.0 ? 0u : 1u) << angle;
+    test_support::expect_matches_finite_differences(check);
+  }
+}
+
+TEST(MsmsFacePointTest, RoundSectionsKeepTheirDeepestRingPoint) {
+  // Below face_points_min_exponent (default 8) the rings act on their deepest point: a
+  // circle at 1° reports one point per ring, never more than K.
+  const test_support::CrossingPair pair{.formulation = "msms",
+                                        .angle_deg = 1.0,
+                                        .overlap = 0.004,
+                                        .table = "multi_point = 4\nface_points = 16"};
+  const Scene scene = test_support::crossing_pair_scene(pair);
+  test_support::FormulationPairEvaluator evaluate(scene, initial_state(scene.model));
+  evaluate(Eigen::VectorXd::Zero(evaluate.dof_count()), false);
+  ASSERT_FALSE(evaluate.reports().empty());
+  for (const ContactReport& report : evaluate.reports()) {
+    EXPECT_GE(report.point, 1);
+    EXPECT_LE(report.point, 4);
+  }
 }
 
 }  // namespace

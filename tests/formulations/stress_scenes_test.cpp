@@ -15,6 +15,8 @@
 //  - where the multi-point blend ends: two beams twisted by half a turn converge with
 //    the blend to 15° (and agree with line-to-line) and cycle with the default 5°; flat
 //    faces at 10° converge with 5° and fail with 15°;
+//  - flat faces near parallel, which cycle with ring points, converge with face points
+//    (5.17) to the closed form and to node-to-surface's force;
 //  - the generated files are what benchmarks/scenes/stress/generate.py writes.
 #include <gtest/gtest.h>
 
@@ -286,6 +288,48 @@ TEST(StressScenesTest, FlatFacesAtTenDegreesNeedTheBlendToEndBelowTen) {
   EXPECT_FALSE(wide.result.converged);
   EXPECT_NE(wide.result.failure.find("not_converged for a pair in contact"), std::string::npos)
       << wide.result.failure;
+}
+
+// Flat faces near parallel (docs/formulation.md (5.17)). A ring's deepest point on a flat
+// face jumps across it as the faces' relative tilt changes sign: with ring points alone
+// (n = 10 at 1°) Newton settles into a 2-cycle. With face points on the flat sections and
+// the blend from 11° to 15° (the stress suite's "every guard" MS-MS), n = 10 at 1° and
+// n = 20 at 1°, 5° and 10°, which fail with every other MS-MS variant, converge without
+// bisection. The contact there is a patch carried by many face points; the resultant
+// agrees with (7.4d), the one-point closed form, to 2.3e-3 (measured: 1.8e-3, 2.3e-3,
+// 1.7e-3 and 4.2e-5), and with node-to-surface, another distributed formulation, to
+// 2e-3 (measured 7.8e-4, 3.7e-4, 7.4e-4, and 1.6e-3 at 10°, where node-to-surface is
+// 1.6e-3 above (7.4d)).
+TEST(StressScenesTest, FlatFacesNearParallelConvergeWithFacePoints) {
+  const std::string every_guard =
+      "multi_point = 4\nface_points = 32\nmulti_point_full_angle = 11.0\n"
+      "multi_point_off_angle = 15.0\nglobal_fallback = true\n";
+  {
+    const std::string text = read_text(scene_path("stress/flat_faces/n10_1deg.toml"));
+    const ScenePress rings =
+        press(with_msms_table(text, "multi_point = 4\n", "n10_1deg_rings.toml"));
+    EXPECT_FALSE(rings.result.converged);
+    EXPECT_NE(rings.result.failure.find("no convergence"), std::string::npos)
+        << rings.result.failure;
+  }
+  for (const char* tag : {"n10_1deg", "n20_1deg", "n20_5deg", "n20_10deg"}) {
+    const std::string path = scene_path(std::string("stress/flat_faces/") + tag + ".toml");
+    const std::string text = read_text(path);
+    const ScenePress faces =
+        press(with_msms_table(text, every_guard, std::string(tag) + "_faces.toml"));
+    ASSERT_TRUE(faces.result.converged) << tag << ": " << faces.result.failure;
+    EXPECT_EQ(faces.result.bisections, 0) << tag;
+    const double closed_form =
+        crossing_cantilevers_contact(crossing_cantilevers(read_scene(path)), 1e8).force;
+    EXPECT_NEAR(faces.force_on_a.norm(), closed_form, 3e-3 * closed_form) << tag;
+    EXPECT_LT(faces.force_on_a.z(), -0.999 * faces.force_on_a.norm()) << tag;
+    const ScenePress surface =
+        press(with_formulation(text, "node_to_surface", std::string(tag) + "_nts.toml"));
+    ASSERT_TRUE(surface.result.converged) << tag << ": " << surface.result.failure;
+    EXPECT_NEAR(faces.force_on_a.norm(), surface.force_on_a.norm(),
+                2e-3 * surface.force_on_a.norm())
+        << tag;
+  }
 }
 
 // Alternating contact, the paper's case 2 with half its sub-steps (3.6° of twist per

@@ -606,6 +606,11 @@ verify = true
           "ring points carry the twisted pairs' helical line contact, but the flat faces at 5",
           "and 10 degrees fail (docs/formulation.md, \"Where the blend ends\")."],
          "msms.multi_point = 4\nmsms.multi_point_off_angle = 15.0\nmsms.global_fallback = true\n"),
+        (["Every guard on: ring points blended from 11 to 15 degrees, face points on the flat",
+          "sections (n >= 8; docs/formulation.md (5.17)) and the global fallback. The only MS-MS",
+          "setting that converges on every stress scene."],
+         "msms.multi_point = 4\nmsms.face_points = 32\nmsms.multi_point_full_angle = 11.0\n"
+         "msms.multi_point_off_angle = 15.0\nmsms.global_fallback = true\n"),
         (["MS-MS on the smooth (Hermite-axis) surface (docs/formulation.md (3.13)-(3.15)), off by",
           "default: the force dips at element ends of the chord surface."],
          'msms.surface = "hermite"\n'),
