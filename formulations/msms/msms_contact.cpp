@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -28,7 +30,51 @@ ElementSurfaceNodes element_surface_nodes(const Model& model, const ModelState& 
   return nodes;
 }
 
-MsmsSettings read_msms_settings(const Model&, const ContactSettings& settings,
+namespace {
+
+// Face points need a ring within every flat section's footprint: A's ring spacing L_e/K
+// at most the narrowest flat section's width 2 min(a, b) (5.17), else a crossing could fall
+// between two rings. Returns the message, empty if the mesh resolves them.
+std::string face_point_spacing_problem(const Model& model, const MsmsMultiPointOptions& options) {
+  if (options.face_points <= 0 || options.points <= 0) return "";
+  double narrowest = std::numeric_limits<double>::infinity();
+  for (const NamedSection& named : model.sections) {
+    if (named.section.n() >= options.face_min_exponent) {
+      narrowest = std::min(narrowest, 2.0 * std::min(named.section.a(), named.section.b()));
+    }
+  }
+  double widest_spacing = 0.0;
+  int element_of_widest = -1;
+  for (int e = 0; e < static_cast<int>(model.elements.size()); ++e) {
+    const Element& element = model.elements[e];
+    if (model.section_of(element).n() < options.face_min_exponent) continue;
+    const double length = (model.nodes[element.nodes[1]].reference_position -
+                           model.nodes[element.nodes[0]].reference_position)
+                              .norm();
+    const double spacing = length / options.points;
+    if (spacing > widest_spacing) {
+      widest_spacing = spacing;
+      element_of_widest = e;
+    }
+  }
+  // (A relative 10⁻⁹ for the round-off of lengths computed from coordinates.)
+  constexpr double kSlack = 1.0 + 1e-9;
+  if (element_of_widest < 0 || widest_spacing <= kSlack * narrowest) return "";
+  const Element& element = model.elements[element_of_widest];
+  std::ostringstream message;
+  message << "expected ring points no farther apart than the narrowest flat section is wide ("
+          << narrowest << " m), got " << widest_spacing << " m on element " << element.index_in_beam
+          << " of beam '" << model.beams[element.beam].name
+          << "' (its length over multi_point = " << options.points
+          << "); a contact could fall between two rings. Raise multi_point to at least "
+          << static_cast<int>(std::ceil(widest_spacing * options.points / (kSlack * narrowest)))
+          << " or refine the mesh";
+  return message.str();
+}
+
+}  // namespace
+
+MsmsSettings read_msms_settings(const Model& model, const ContactSettings& settings,
                                 const SettingsReader& reader) {
   MsmsSettings msms;
   msms.penalty = choose_penalty(settings, reader, "msms", 1.0, "");
@@ -47,6 +93,10 @@ MsmsSettings read_msms_settings(const Model&, const ContactSettings& settings,
       reader.integer_in("face_points", msms.multi_point.face_points, 0, 256);
   msms.multi_point.face_min_exponent = reader.number_in(
       "face_points_min_exponent", msms.multi_point.face_min_exponent, 2.0, 1e6, true, true);
+  msms.multi_point.face_full_angle_deg = reader.number_in(
+      "face_points_full_angle", msms.multi_point.face_full_angle_deg, 0.0, 89.0, false, true);
+  msms.multi_point.face_off_angle_deg = reader.number_in(
+      "face_points_off_angle", msms.multi_point.face_off_angle_deg, 0.0, 90.0, true, false);
   msms.multi_point.full_angle_deg = reader.number_in(
       "multi_point_full_angle", msms.multi_point.full_angle_deg, 0.0, 45.0, false, true);
   msms.multi_point.off_angle_deg = reader.number_in(
@@ -59,6 +109,16 @@ MsmsSettings read_msms_settings(const Model&, const ContactSettings& settings,
                 "expected multi_point > 0 (face points replace the ring points), got "
                 "face_points = " +
                     std::to_string(msms.multi_point.face_points) + " with multi_point = 0");
+  }
+  if (const std::string problem = face_point_spacing_problem(model, msms.multi_point);
+      !problem.empty()) {
+    reader.fail("multi_point", problem);
+  }
+  if (!(msms.multi_point.face_off_angle_deg > msms.multi_point.face_full_angle_deg)) {
+    reader.fail("face_points_off_angle",
+                "expected an angle [deg] larger than face_points_full_angle (" +
+                    std::to_string(msms.multi_point.face_full_angle_deg) + "), got " +
+                    std::to_string(msms.multi_point.face_off_angle_deg));
   }
   if (!(msms.multi_point.off_angle_deg > msms.multi_point.full_angle_deg)) {
     reader.fail("multi_point_off_angle",
@@ -124,7 +184,13 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
     evaluate_single_point(a, b, previous, single_point_only, with_tangent, out);
     return;
   }
-  const MsmsBlend blend = msms_multi_point_blend(a, b, multi_point, with_tangent);
+  // Flat on flat: face points, blended with the single point over their own angles.
+  MsmsMultiPointOptions blend_options = multi_point;
+  if (multi_point.face_points_for(*a.section, *b.section)) {
+    blend_options.full_angle_deg = multi_point.face_full_angle_deg;
+    blend_options.off_angle_deg = multi_point.face_off_angle_deg;
+  }
+  const MsmsBlend blend = msms_multi_point_blend(a, b, blend_options, with_tangent);
   if (blend.weight < 1.0) evaluate_single_point(a, b, previous, blend, with_tangent, out);
   if (blend.weight > 0.0) evaluate_ring_points(a, b, previous, blend, with_tangent, out);
 }
@@ -205,8 +271,7 @@ void MsmsContact::evaluate_ring_points(const ElementSurfaceNodes& a, const Eleme
   const int points = settings_.multi_point.points;
   const double weight = 1.0 / points;
   MsmsPairResult result;
-  if (settings_.multi_point.face_points > 0 &&
-      a.section->n() >= settings_.multi_point.face_min_exponent) {
+  if (settings_.multi_point.face_points_for(*a.section, *b.section)) {
     evaluate_face_points(a, b, previous, blend, with_tangent, out);
     return;
   }
@@ -351,6 +416,8 @@ FormulationEntry msms_formulation_entry() {
                         "multi_point_off_angle",
                         "face_points",
                         "face_points_min_exponent",
+                        "face_points_full_angle",
+                        "face_points_off_angle",
                         "surface"};
   bind_formulation<MsmsContact>(entry, &read_msms_settings);
   return entry;

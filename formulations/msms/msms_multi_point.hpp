@@ -39,13 +39,19 @@
 namespace bc {
 
 /// [contact.msms] multi_point, multi_point_full_angle, multi_point_off_angle, face_points,
-/// face_points_min_exponent.
+/// face_points_min_exponent, face_points_full_angle, face_points_off_angle.
 struct MsmsMultiPointOptions {
   int points = 0;               ///< ring points per element pair K; 0: off (single point)
   double full_angle_deg = 2.0;  ///< chord angle at and below which only ring points act
   double off_angle_deg = 5.0;   ///< chord angle at and above which only the single point acts
   int face_points = 0;          ///< face points per ring M; 0: each ring acts on its deepest point
-  double face_min_exponent = 8.0;  ///< face points only where A's section has n ≥ this
+  double face_min_exponent = 8.0;     ///< face points only where both sections have n ≥ this
+  double face_full_angle_deg = 60.0;  ///< chord angle at and below which face points alone act
+  double face_off_angle_deg = 70.0;  ///< chord angle at and above which the single point alone acts
+  /// A pair of these two sections carries face points (5.17) instead of ring points.
+  bool face_points_for(const SuperellipseSection& a, const SuperellipseSection& b) const {
+    return face_points > 0 && a.n() >= face_min_exponent && b.n() >= face_min_exponent;
+  }
   bool enabled() const { return points > 0; }
 };
 

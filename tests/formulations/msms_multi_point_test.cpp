@@ -4,6 +4,7 @@
 // differences, and the whole formulation (single point, ring points and blend together)
 // against finite differences in the blend zone and below it.
 #include "formulations/msms/msms_multi_point.hpp"
+#include "formulations/contact_factory.hpp"
 #include "tests/formulations/msms_test_support.hpp"
 #include "tests/support/finite_difference.hpp"
 #include "tests/support/formulation_pair.hpp"
@@ -13,6 +14,8 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace bc {
@@ -447,24 +450,51 @@ TEST(MsmsFacePointTest, TangentWithoutTheProjectionSensitivityIsWrong) {
 }
 
 // Face points through the contact layer: near-square sections (n = 20) at 1° (face points
-// only) and at 12° within a blend from 11° to 15° (face points and the single point).
+// only) and at 15° within a face-point blend from 5° to 30° (face points and the single
+// point). The beams are 2 long and 0.1 wide, so 20 rings (spacing 0.1) are needed.
 TEST(MsmsFacePointTest, PairEvaluationMatchesFiniteDifferencesWithFacePoints) {
-  for (double angle : {1.0, 12.0}) {
+  for (double angle : {1.0, 15.0}) {
     const test_support::CrossingPair pair{
         .formulation = "msms",
         .angle_deg = angle,
         .n = 20.0,
         .overlap = 0.004,
         .table =
-            "multi_point = 4\nface_points = 16\nmulti_point_full_angle = 11.0\n"
-            "multi_point_off_angle = 15.0"};
+            "multi_point = 20\nface_points = 16\nface_points_full_angle = 5.0\n"
+            "face_points_off_angle = 30.0"};
     const test_support::PairCheck check = test_support::check_formulation_pair(pair);
     int face = 0;
     for (const ContactReport& report : check.reports) face += report.point > 0 ? 1 : 0;
     EXPECT_GE(face, 4) << angle;
-    EXPECT_EQ(check.reports.size() - face, angle < 11.0 ? 0u : 1u) << angle;
+    EXPECT_EQ(check.reports.size() - face, angle < 5.0 ? 0u : 1u) << angle;
     test_support::expect_matches_finite_differences(check);
   }
+}
+
+TEST(MsmsFacePointTest, RejectsRingsFartherApartThanTheNarrowestFlatSection) {
+  // Four rings on an element of length 2 are 0.5 apart, and the section is 0.1 wide: a
+  // crossing could fall between two rings. The message names the key and what is needed.
+  const test_support::CrossingPair pair{.formulation = "msms",
+                                        .angle_deg = 1.0,
+                                        .n = 20.0,
+                                        .overlap = 0.004,
+                                        .table = "multi_point = 4\nface_points = 16"};
+  // The scene reader builds the formulation's settings, so the scene itself is rejected.
+  std::string message = "no exception";
+  try {
+    test_support::crossing_pair_scene(pair);
+  } catch (const std::exception& error) {
+    message = error.what();
+  }
+  EXPECT_NE(message.find("contact.msms.multi_point"), std::string::npos) << message;
+  EXPECT_NE(message.find("Raise multi_point to at least 20"), std::string::npos) << message;
+  // Round sections have no such limit: their rings act on the deepest point.
+  const test_support::CrossingPair round{.formulation = "msms",
+                                         .angle_deg = 1.0,
+                                         .overlap = 0.004,
+                                         .table = "multi_point = 4\nface_points = 16"};
+  const Scene round_scene = test_support::crossing_pair_scene(round);
+  EXPECT_NO_THROW(make_contact_formulation(round_scene.model, round_scene.contact));
 }
 
 TEST(MsmsFacePointTest, RoundSectionsKeepTheirDeepestRingPoint) {

@@ -303,7 +303,7 @@ TEST(StressScenesTest, FlatFacesAtTenDegreesNeedTheBlendToEndBelowTen) {
 TEST(StressScenesTest, FlatFacesNearParallelConvergeWithFacePoints) {
   const std::string every_guard =
       "multi_point = 4\nface_points = 32\nmulti_point_full_angle = 11.0\n"
-      "multi_point_off_angle = 15.0\nglobal_fallback = true\n";
+      "multi_point_off_angle = 20.0\nglobal_fallback = true\n";
   {
     const std::string text = read_text(scene_path("stress/flat_faces/n10_1deg.toml"));
     const ScenePress rings =
