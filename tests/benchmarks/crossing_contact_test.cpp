@@ -10,12 +10,13 @@
 //    F 30 % above (7.4)), and MS-MS follows it;
 //  - MS-MS agrees with it on crossings of other sections, angles, meshes and penalties
 //    than the repository's scenes (a fixed set drawn once at random);
+//  - MS-MS with every guard on (face points (5.17)) converges on flat-faced crossings
+//    from 0.5° to 45° where one point per pair fails, within 2 % of it;
 //  - a point beyond the beams (clamps on the same side at 0.1°) and a penalty ≤ 0 are
 //    rejected.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -146,6 +147,7 @@ struct Crossing {
   double degrees, a, b, n;
   int elements;
   double overlap, penalty;
+  std::string msms_table = "";  ///< lines of [contact.msms]
 };
 
 Scene crossing_scene(const Crossing& c) {
@@ -154,7 +156,7 @@ Scene crossing_scene(const Crossing& c) {
   const double length = 0.98, total = 1.2, z = 2.0 * c.b + 0.002;
   const double tx = -std::cos(theta), ty = std::sin(theta);
   const double sx = length - length * tx, sy = -length * ty;
-  char text[2048];
+  char text[4096];
   std::snprintf(text, sizeof text,
                 "[scene]\nname = \"crossing\"\n\n"
                 "[[material]]\nname = \"steel\"\nE = 2e11\nnu = 0.3\n\n"
@@ -171,9 +173,10 @@ Scene crossing_scene(const Crossing& c) {
                 "[[step]]\nname = \"press\"\nend_time = 1.0\nsubsteps = 4\nadaptive = true\n"
                 "max_bisections = 3\n  [[step.motion]]\n  node = \"B.start\"\n"
                 "  displacement = [0.0, 0.0, %.17g]\n\n"
-                "[contact]\nformulation = \"msms\"\npenalty = %.17g\n\n[output]\nvtk = false\n",
+                "[contact]\nformulation = \"msms\"\npenalty = %.17g\n\n[contact.msms]\n%s\n"
+                "[output]\nvtk = false\n",
                 c.a, c.b, c.n, total, c.elements, sx, sy, z, sx + total * tx, sy + total * ty, z,
-                c.elements, -(0.002 + c.overlap), c.penalty);
+                c.elements, -(0.002 + c.overlap), c.penalty, c.msms_table.c_str());
   return parse_scene(text, "crossing.toml");
 }
 
@@ -227,6 +230,41 @@ TEST(CrossingContactTest, MsmsAgreesOnOtherSectionsAnglesAndMeshes) {
       EXPECT_GT(reference / crossing_cantilevers_force(g, c.penalty), 1.01);
     }
   }
+}
+
+// MS-MS with every guard on (ring points blended from 11° to 20°, face points on flat
+// pairs up to 60°, the global fallback) on flat-faced crossings the repository's scenes
+// do not contain, where the single point's local problem fails (n = 20 at 12° and 15°)
+// or failed inside a narrower face-point blend (n = 14 and the 2:1 section at 12°), and
+// from 0.5° to 45°. The face points spread the contact over the faces' overlap with an
+// area penalty, softer than one point's ε, so the force falls below the one-point
+// closed form (7.4d) as the overlap shrinks: measured −6.1e-4 to −1.9e-3 at 12° and
+// 15°, −1.4e-2 at 45°; at 0.5°, where the patch runs along the beams, +2.4e-3.
+TEST(CrossingContactTest, MsmsWithEveryGuardConvergesOnFlatFacesAtAnyAngle) {
+  const std::string every_guard =
+      "multi_point = 4\nface_points = 32\nmulti_point_full_angle = 11.0\n"
+      "multi_point_off_angle = 20.0\nglobal_fallback = true\n";
+  const Crossing cases[] = {
+      {12.0, 0.03, 0.03, 20.0, 30, 0.001, 1e8, every_guard},
+      {15.0, 0.03, 0.03, 20.0, 30, 0.001, 1e8, every_guard},
+      {12.0, 0.03, 0.03, 14.0, 30, 0.001, 1e8, every_guard},
+      {12.0, 0.04, 0.02, 10.0, 30, 0.001, 1e8, every_guard},
+      {0.5, 0.03, 0.03, 20.0, 30, 0.001, 1e8, every_guard},
+      {45.0, 0.03, 0.03, 8.0, 30, 0.001, 1e8, every_guard},
+  };
+  for (const Crossing& c : cases) {
+    SCOPED_TRACE("θ = " + std::to_string(c.degrees) + "°, n = " + std::to_string(c.n) +
+                 ", a = " + std::to_string(c.a) + ", b = " + std::to_string(c.b));
+    const Scene scene = crossing_scene(c);
+    const double reference =
+        crossing_cantilevers_contact(crossing_cantilevers(scene), c.penalty).force;
+    const ScenePress run = press(scene);
+    ASSERT_TRUE(run.result.converged) << run.result.failure;
+    EXPECT_NEAR(run.force_on_a.norm(), reference, 2e-2 * reference);
+  }
+  // The same n = 20 crossing at 12° with one point per pair stops.
+  const Crossing single{12.0, 0.03, 0.03, 20.0, 30, 0.001, 1e8};
+  EXPECT_FALSE(press(crossing_scene(single)).result.converged);
 }
 
 // With both clamps on the same side the slopes add up and the point moves by about

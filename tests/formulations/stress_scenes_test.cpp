@@ -293,7 +293,7 @@ TEST(StressScenesTest, FlatFacesAtTenDegreesNeedTheBlendToEndBelowTen) {
 // Flat faces near parallel (docs/formulation.md (5.17)). A ring's deepest point on a flat
 // face jumps across it as the faces' relative tilt changes sign: with ring points alone
 // (n = 10 at 1°) Newton settles into a 2-cycle. With face points on the flat sections and
-// the blend from 11° to 15° (the stress suite's "every guard" MS-MS), n = 10 at 1° and
+// the ring blend from 11° to 20° (the stress suite's "every guard" MS-MS), n = 10 at 1° and
 // n = 20 at 1°, 5° and 10°, which fail with every other MS-MS variant, converge without
 // bisection. The contact there is a patch carried by many face points; the resultant
 // agrees with (7.4d), the one-point closed form, to 2.3e-3 (measured: 1.8e-3, 2.3e-3,
