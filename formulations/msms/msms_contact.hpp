@@ -18,8 +18,9 @@
 // carries K ring points on A (point slots 1 … K, identities 1 … K, never deduplicated:
 // each belongs to the pair whose B it projects onto), blended with the single point
 // (slot 0) by λ; at and below multi_point_full_angle the single point is not evaluated.
-// With face_points = M on a flat section of A (n ≥ face_points_min_exponent), ring k is
-// carried by M face points instead (slots 1 + k M + j, (5.17)).
+// With face_points = M on a pair of two flat sections (n ≥ face_points_min_exponent), ring k
+// is carried by M face points instead (slots 1 + k M + j, (5.17)), blended with the single
+// point over face_points_full_angle and face_points_off_angle.
 #pragma once
 
 #include "formulations/element_pair_contact.hpp"
@@ -51,7 +52,9 @@ struct MsmsSettings {
 
 /// Read [contact.msms] (keys: penalty, local_tolerance, local_max_iterations,
 /// global_fallback, global_evaluations, multi_point, multi_point_full_angle,
-/// multi_point_off_angle, face_points, face_points_min_exponent, surface).
+/// multi_point_off_angle, face_points, face_points_min_exponent, face_points_full_angle,
+/// face_points_off_angle, surface); a scene whose rings on flat sections lie farther apart
+/// than the narrowest flat section is wide is rejected (5.17).
 MsmsSettings read_msms_settings(const Model& model, const ContactSettings& settings,
                                 const SettingsReader& reader);
 

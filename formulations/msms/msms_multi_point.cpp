@@ -528,7 +528,8 @@ MsmsLocalSolution solve_face_point(const RingContext& ctx, double zeta_a, double
   const Eigen::Vector2d lambda =
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(hs, Eigen::EigenvaluesOnly).eigenvalues();
   out.negative_hessian_eigenvalues = static_cast<int>((lambda.array() < 0.0).count());
-  out.near_parallel_measure = lambda.cwiseAbs().minCoeff();
+  out.near_parallel_measure =
+      lambda.cwiseAbs().minCoeff() / std::max(ev.g.norm() / ctx.section_size, 1e-300);
   out.residual_converged = solved && ev.g.allFinite() && out.normal_b.allFinite();
   const bool inside = c[2] >= -1.0 && c[2] < 1.0;
   if (!out.residual_converged || out.negative_hessian_eigenvalues > 0) {

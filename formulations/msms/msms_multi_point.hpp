@@ -19,13 +19,14 @@
 // contribution's residual and tangent (5.16): C² in the DOFs, so Newton stays quadratic
 // across the switch. Units: angles in degrees in the options, ζ dimensionless, θ in rad.
 //
-// Face points (off unless face_points = M > 0; (5.17)): on a flat-faced section (n ≥
-// face_points_min_exponent) a ring's deepest point jumps across the face as the faces'
-// relative tilt changes sign, so its torsional response has no bounded derivative. Such a
-// ring is carried instead by M fixed points Γ_A(ζ_k, θ_j) of its section curve, each
+// Face points (off unless face_points = M > 0; (5.17)): where two flat-faced sections meet
+// (both n ≥ face_points_min_exponent) a ring's deepest point jumps across the face as the
+// faces' relative tilt changes sign, so its torsional response has no bounded derivative.
+// Such a ring is carried instead by M fixed points Γ_A(ζ_k, θ_j) of its section curve, each
 // projected on B's surface (two unknowns), acting while inside B, with weight w_k ω_j
 // (ω_j: the point's share of the perimeter, times 4): a penalty per unit area across the
-// face.
+// face. These pairs blend with the single point over their own angles
+// (face_points_full_angle, face_points_off_angle).
 #pragma once
 
 #include <vector>
