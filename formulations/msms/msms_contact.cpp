@@ -404,7 +404,7 @@ FormulationEntry msms_formulation_entry() {
       "all; near-parallel pairs act on one point (reported near_parallel) unless "
       "multi_point is set",
       "1; with multi_point = K, K ring points below multi_point_off_angle (blended); with "
-      "face_points = M, K M face points on flat sections",
+      "face_points = M, K M face points on pairs of flat sections",
       "N/m"};
   entry.setting_keys = {"penalty",
                         "local_tolerance",
