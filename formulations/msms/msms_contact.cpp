@@ -186,13 +186,18 @@ void MsmsContact::evaluate_pair(const Model& model, const ModelState& state,
   }
   // Flat on flat: face points, blended with the single point over their own angles.
   MsmsMultiPointOptions blend_options = multi_point;
-  if (multi_point.face_points_for(*a.section, *b.section)) {
+  const bool face_points = multi_point.face_points_for(*a.section, *b.section);
+  if (face_points) {
     blend_options.full_angle_deg = multi_point.face_full_angle_deg;
     blend_options.off_angle_deg = multi_point.face_off_angle_deg;
   }
   const MsmsBlend blend = msms_multi_point_blend(a, b, blend_options, with_tangent);
   if (blend.weight < 1.0) evaluate_single_point(a, b, previous, blend, with_tangent, out);
-  if (blend.weight > 0.0) evaluate_ring_points(a, b, previous, blend, with_tangent, out);
+  if (blend.weight > 0.0 && face_points) {
+    evaluate_face_points(a, b, previous, blend, with_tangent, out);
+  } else if (blend.weight > 0.0) {
+    evaluate_ring_points(a, b, previous, blend, with_tangent, out);
+  }
 }
 
 namespace {
@@ -264,6 +269,48 @@ void MsmsContact::evaluate_single_point(const ElementSurfaceNodes& a, const Elem
   fill_report(result, contribution, with_tangent);
 }
 
+namespace {
+
+// The history of point `slot` if it has a valid one.
+const ContactPointHistory* history_at(const std::vector<ContactPointHistory>& previous, int slot) {
+  return slot < static_cast<int>(previous.size()) && previous[slot].valid ? &previous[slot]
+                                                                          : nullptr;
+}
+
+// What follows the kernel of a ring or face point: its history; a failure if it acted and
+// no longer solves (the solver bisects); else, if it acts, its contribution with the share
+// λ·share of the blend (5.16). `label()` names the point in the failure ("ring point 2").
+template <class Label>
+void record_multi_point(MsmsPairResult& result, int slot, const ContactPointHistory* previous,
+                        double share, const MsmsBlend& blend, bool with_tangent, const Label& label,
+                        PairEvaluation& out) {
+  const MsmsLocalSolution& local = result.local;
+  out.count_local_problem(local.status, local.iterations);
+  ContactPointHistory& history = out.histories[slot];
+  if (local.status == LocalStatus::not_converged ||
+      local.status == LocalStatus::intersection_root) {
+    if (previous != nullptr) history = *previous;
+    if (previous != nullptr && previous->active) {
+      out.fail(label() + ": local problem " + std::string(to_string(local.status)) +
+               " for a point in contact");
+    }
+    return;
+  }
+  store_coordinates(local.c, history);
+  history.valid = true;
+  history.active = result.active;
+  if (!result.active) return;
+  scale_into_blend(blend.weight * share, share * blend.gradient, share * blend.hessian,
+                   with_tangent, result);
+  ContactPointContribution& contribution = out.add_contribution(slot);
+  contribution.identity = static_cast<std::uint64_t>(slot);
+  contribution.may_duplicate = false;
+  contribution.overshoot = 0.0;
+  fill_report(result, contribution, with_tangent);
+}
+
+}  // namespace
+
 void MsmsContact::evaluate_ring_points(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
                                        const std::vector<ContactPointHistory>& previous,
                                        const MsmsBlend& blend, bool with_tangent,
@@ -271,44 +318,19 @@ void MsmsContact::evaluate_ring_points(const ElementSurfaceNodes& a, const Eleme
   const int points = settings_.multi_point.points;
   const double weight = 1.0 / points;
   MsmsPairResult result;
-  if (settings_.multi_point.face_points_for(*a.section, *b.section)) {
-    evaluate_face_points(a, b, previous, blend, with_tangent, out);
-    return;
-  }
   for (int k = 0; k < points; ++k) {
     const int slot = 1 + k;
     const double zeta_a = msms_ring_zeta(k, points);
-    const bool has_history = slot < static_cast<int>(previous.size()) && previous[slot].valid;
-    const bool was_active = has_history && previous[slot].active;
+    const ContactPointHistory* history = history_at(previous, slot);
     const Eigen::Vector4d start =
-        has_history ? coordinates_of(previous[slot]) : msms_ring_initial_guess(a, b, zeta_a);
+        history != nullptr ? coordinates_of(*history) : msms_ring_initial_guess(a, b, zeta_a);
     // A ring whose projection lies well beyond B belongs to a neighbouring pair (5.13).
-    if (!has_history && std::abs(start[2]) > 1.0 + kRingProjectionSlack) continue;
+    if (history == nullptr && std::abs(start[2]) > 1.0 + kRingProjectionSlack) continue;
     msms_ring_pair_kernel(a, b, settings_.penalty.value, zeta_a, start, settings_.local,
                           with_tangent, result);
-    const MsmsLocalSolution& local = result.local;
-    out.count_local_problem(local.status, local.iterations);
-    ContactPointHistory& history = out.histories[slot];
-    if (local.status == LocalStatus::not_converged ||
-        local.status == LocalStatus::intersection_root) {
-      if (has_history) history = previous[slot];
-      if (was_active) {
-        out.fail("ring point " + std::to_string(k) + ": local problem " +
-                 std::string(to_string(local.status)) + " for a point in contact");
-      }
-      continue;
-    }
-    store_coordinates(local.c, history);
-    history.valid = true;
-    history.active = result.active;
-    if (!result.active) continue;
-    scale_into_blend(blend.weight * weight, weight * blend.gradient, weight * blend.hessian,
-                     with_tangent, result);
-    ContactPointContribution& contribution = out.add_contribution(slot);
-    contribution.identity = static_cast<std::uint64_t>(slot);
-    contribution.may_duplicate = false;
-    contribution.overshoot = 0.0;
-    fill_report(result, contribution, with_tangent);
+    record_multi_point(
+        result, slot, history, weight, blend, with_tangent,
+        [k] { return "ring point " + std::to_string(k); }, out);
   }
 }
 
@@ -320,51 +342,33 @@ void MsmsContact::evaluate_face_points(const ElementSurfaceNodes& a, const Eleme
   const int per_ring = settings_.multi_point.face_points;
   const double ring_weight = 1.0 / rings;
   const std::vector<double> face_weights = msms_face_point_weights(*a.section, per_ring);
+  const BeamSurface surface_a(a);
+  const BeamSurface surface_b(b);
   MsmsPairResult result;
   for (int k = 0; k < rings; ++k) {
     const double zeta_a = msms_ring_zeta(k, rings);
-    const Eigen::Vector4d ring_start = msms_ring_initial_guess(a, b, zeta_a);
-    if (std::abs(ring_start[2]) > 1.0 + kRingProjectionSlack) {
-      bool any_history = false;
-      for (int j = 0; j < per_ring; ++j) {
-        const int slot = 1 + k * per_ring + j;
-        any_history =
-            any_history || (slot < static_cast<int>(previous.size()) && previous[slot].valid);
-      }
-      if (!any_history) continue;
+    const int first_slot = 1 + k * per_ring;
+    // As for ring points: a ring projecting well beyond B, and without history, belongs to
+    // a neighbouring pair.
+    bool any_history = false;
+    for (int j = 0; j < per_ring && !any_history; ++j) {
+      any_history = history_at(previous, first_slot + j) != nullptr;
+    }
+    if (!any_history &&
+        std::abs(msms_ring_initial_guess(a, b, zeta_a)[2]) > 1.0 + kRingProjectionSlack) {
+      continue;
     }
     for (int j = 0; j < per_ring; ++j) {
-      const int slot = 1 + k * per_ring + j;
-      const double theta_a = msms_face_point_theta(j, per_ring);
-      const bool has_history = slot < static_cast<int>(previous.size()) && previous[slot].valid;
-      const bool was_active = has_history && previous[slot].active;
+      const int slot = first_slot + j;
+      const ContactPointHistory* history = history_at(previous, slot);
       const Eigen::Vector4d start =
-          has_history ? coordinates_of(previous[slot]) : Eigen::Vector4d::Zero();
-      msms_face_point_kernel(a, b, settings_.penalty.value, zeta_a, theta_a, start, has_history,
+          history != nullptr ? coordinates_of(*history) : Eigen::Vector4d::Zero();
+      msms_face_point_kernel(surface_a, surface_b, settings_.penalty.value, zeta_a,
+                             msms_face_point_theta(j, per_ring), start, history != nullptr,
                              settings_.local, with_tangent, result);
-      const MsmsLocalSolution& local = result.local;
-      out.count_local_problem(local.status, local.iterations);
-      ContactPointHistory& history = out.histories[slot];
-      if (local.status == LocalStatus::not_converged) {
-        if (has_history) history = previous[slot];
-        if (was_active) {
-          out.fail("face point " + std::to_string(k) + "." + std::to_string(j) +
-                   ": local problem not_converged for a point in contact");
-        }
-        continue;
-      }
-      store_coordinates(local.c, history);
-      history.valid = true;
-      history.active = result.active;
-      if (!result.active) continue;
-      const double share = ring_weight * face_weights[j];
-      scale_into_blend(blend.weight * share, share * blend.gradient, share * blend.hessian,
-                       with_tangent, result);
-      ContactPointContribution& contribution = out.add_contribution(slot);
-      contribution.identity = static_cast<std::uint64_t>(slot);
-      contribution.may_duplicate = false;
-      contribution.overshoot = 0.0;
-      fill_report(result, contribution, with_tangent);
+      record_multi_point(
+          result, slot, history, ring_weight * face_weights[j], blend, with_tangent,
+          [k, j] { return "face point " + std::to_string(k) + "." + std::to_string(j); }, out);
     }
   }
 }

@@ -101,13 +101,38 @@ double residual_tolerance(const RingContext& ctx, const MsmsLocalEvaluation& ev)
                   64.0 * kEps * (ev.a.position.norm() + ev.b.position.norm()));
 }
 
-// max_i |D r|_i over the free coordinates i = θ_A, ζ_B, θ_B (4.7).
+// max_i |D r|_i over the N free coordinates, the last N of c (4.7): θ_A, ζ_B, θ_B of a
+// ring point (N = 3), ζ_B, θ_B of a face point (N = 2).
+template <int N = 3>
 double scaled_free_residual(const MsmsLocalEvaluation& ev) {
   return internal::msms_column_scaling(ev)
-      .tail<3>()
-      .cwiseProduct(ev.residual.tail<3>())
+      .tail<N>()
+      .cwiseProduct(ev.residual.tail<N>())
       .cwiseAbs()
       .maxCoeff();
+}
+
+// The free block of H in the scaled form of (4.6): D_y H_yy D_y, with D_y.
+template <int N>
+struct ScaledFreeHessian {
+  Eigen::Matrix<double, N, 1> d;
+  Eigen::Matrix<double, N, N> hs;
+};
+template <int N = 3>
+ScaledFreeHessian<N> scaled_free_hessian(const MsmsLocalEvaluation& ev) {
+  ScaledFreeHessian<N> out;
+  out.d = internal::msms_column_scaling(ev).tail<N>();
+  out.hs = out.d.asDiagonal() * ev.hessian.bottomRightCorner<N, N>() * out.d.asDiagonal();
+  return out;
+}
+
+// The kernels' outputs before a point is solved: no energy, force, moment or tangent.
+void clear_response(MsmsPairResult& out) {
+  out.energy = 0.0;
+  out.force_on_a.setZero();
+  out.moment_on_a_about_axis_point.setZero();
+  out.tangent.setZero();
+  out.residual.setZero();
 }
 
 Vec3 bounded_step(const Vec3& step) {
@@ -189,10 +214,9 @@ void polish_ring(const RingContext& ctx, Vec4& c, int& iterations, MsmsLocalEval
   for (int it = 0; it < kPolishIterations; ++it) {
     const double current = scaled_free_residual(ev);
     if (!(current > residual_tolerance(ctx, ev))) return;
-    const Vec3 d = internal::msms_column_scaling(ev).tail<3>();
-    const Mat3 hs = d.asDiagonal() * ev.hessian.bottomRightCorner<3, 3>() * d.asDiagonal();
-    const Vec3 step =
-        bounded_step(-d.cwiseProduct(hs.fullPivLu().solve(d.cwiseProduct(ev.residual.tail<3>()))));
+    const ScaledFreeHessian<3> h = scaled_free_hessian(ev);
+    const Vec3 step = bounded_step(
+        -h.d.cwiseProduct(h.hs.fullPivLu().solve(h.d.cwiseProduct(ev.residual.tail<3>()))));
     if (!step.allFinite()) return;
     const Vec4 trial = wrapped(with_free(c, c.tail<3>() + step));
     const MsmsLocalEvaluation trial_ev = internal::evaluate_msms_local(ctx.a, ctx.b, trial);
@@ -217,9 +241,9 @@ void classify_ring(const RingContext& ctx, const Vec4& c, const MsmsLocalEvaluat
   out.gap = ev.g.dot(out.normal_b);
   const double g_norm = ev.g.norm();
   out.normal = g_norm > 0.0 ? Vec3((out.gap >= 0.0 ? 1.0 : -1.0) * ev.g / g_norm) : -out.normal_a;
-  const Vec3 d = internal::msms_column_scaling(ev).tail<3>();
-  const Mat3 hs = d.asDiagonal() * ev.hessian.bottomRightCorner<3, 3>() * d.asDiagonal();
-  const Vec3 lambda = Eigen::SelfAdjointEigenSolver<Mat3>(hs, Eigen::EigenvaluesOnly).eigenvalues();
+  const Vec3 lambda =
+      Eigen::SelfAdjointEigenSolver<Mat3>(scaled_free_hessian(ev).hs, Eigen::EigenvaluesOnly)
+          .eigenvalues();
   const double reference = std::max(g_norm / ctx.section_size, 1e-300);
   out.near_parallel_measure = lambda.cwiseAbs().minCoeff() / reference;
   out.negative_hessian_eigenvalues = static_cast<int>((lambda.array() < 0.0).count());
@@ -415,24 +439,17 @@ void msms_ring_pair_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNod
   MsmsLocalEvaluation ev;
   out.local = solve_ring(ctx, zeta_a, start, ev);
   out.active = out.local.in_contact;
-  out.energy = 0.0;
-  out.force_on_a.setZero();
-  out.moment_on_a_about_axis_point.setZero();
-  out.tangent.setZero();
-  if (!out.active) {
-    out.residual.setZero();
-    return;
-  }
+  clear_response(out);
+  if (!out.active) return;
   // (5.14): ∂y*/∂d = −H_yy⁻¹ F_yd, ζ_A held; H⁻¹ of (5.3) becomes H_yy⁻¹ embedded with
   // zeros in the ζ_A row and column. A near_parallel ring point (flat face on flat face)
   // drops the singular directions of D H_yy D as (5.7) does.
   Mat4 h_inverse = Mat4::Zero();
   if (with_tangent) {
-    const Vec3 d = internal::msms_column_scaling(ev).tail<3>();
-    const Mat3 hs = d.asDiagonal() * ev.hessian.bottomRightCorner<3, 3>() * d.asDiagonal();
+    const ScaledFreeHessian<3> h = scaled_free_hessian(ev);
     Mat3 hs_inverse;
     if (out.local.status == LocalStatus::near_parallel) {
-      const Eigen::SelfAdjointEigenSolver<Mat3> eigen(hs);
+      const Eigen::SelfAdjointEigenSolver<Mat3> eigen(h.hs);
       const double drop =
           options.near_parallel_tolerance * std::max(ev.g.norm() / ctx.section_size, 1e-300);
       Vec3 inverse_values = Vec3::Zero();
@@ -443,9 +460,9 @@ void msms_ring_pair_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNod
       hs_inverse =
           eigen.eigenvectors() * inverse_values.asDiagonal() * eigen.eigenvectors().transpose();
     } else {
-      hs_inverse = hs.fullPivLu().inverse();
+      hs_inverse = h.hs.fullPivLu().inverse();
     }
-    h_inverse.bottomRightCorner<3, 3>() = d.asDiagonal() * hs_inverse * d.asDiagonal();
+    h_inverse.bottomRightCorner<3, 3>() = h.d.asDiagonal() * hs_inverse * h.d.asDiagonal();
   }
   internal::msms_penalty_response(surface_a, surface_b, ev, penalty, h_inverse, with_tangent,
                                   out.residual, out.tangent, out.energy, out.force_on_a,
@@ -459,22 +476,14 @@ namespace {
 // block of H, each step bounded and kept only while it reduces the scaled residual.
 bool polish_face_point(const RingContext& ctx, Vec4& c, int& iterations, MsmsLocalEvaluation& ev) {
   ev = internal::evaluate_msms_local(ctx.a, ctx.b, c);
-  const auto scaled_residual = [](const MsmsLocalEvaluation& e) {
-    return internal::msms_column_scaling(e)
-        .tail<2>()
-        .cwiseProduct(e.residual.tail<2>())
-        .cwiseAbs()
-        .maxCoeff();
-  };
+  const auto scaled_residual = scaled_free_residual<2>;
   for (int it = 0; it < ctx.options.max_iterations; ++it) {
     const double current = scaled_residual(ev);
     if (!std::isfinite(current)) return false;
     if (current <= residual_tolerance(ctx, ev)) return true;
-    const Eigen::Vector2d d = internal::msms_column_scaling(ev).tail<2>();
-    const Eigen::Matrix2d hs =
-        d.asDiagonal() * ev.hessian.bottomRightCorner<2, 2>() * d.asDiagonal();
+    const ScaledFreeHessian<2> h = scaled_free_hessian<2>(ev);
     Eigen::Vector2d step =
-        -d.cwiseProduct(hs.fullPivLu().solve(d.cwiseProduct(ev.residual.tail<2>())));
+        -h.d.cwiseProduct(h.hs.fullPivLu().solve(h.d.cwiseProduct(ev.residual.tail<2>())));
     const double ratio =
         std::max({1.0, std::abs(step[0]) / kMaxZetaStep, std::abs(step[1]) / kMaxThetaStep});
     step /= ratio;
@@ -523,10 +532,9 @@ MsmsLocalSolution solve_face_point(const RingContext& ctx, double zeta_a, double
   out.gap = ev.g.dot(out.normal_b);
   const double g_norm = ev.g.norm();
   out.normal = g_norm > 0.0 ? Vec3((out.gap >= 0.0 ? 1.0 : -1.0) * ev.g / g_norm) : -out.normal_a;
-  const Eigen::Vector2d d = internal::msms_column_scaling(ev).tail<2>();
-  const Eigen::Matrix2d hs = d.asDiagonal() * ev.hessian.bottomRightCorner<2, 2>() * d.asDiagonal();
-  const Eigen::Vector2d lambda =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(hs, Eigen::EigenvaluesOnly).eigenvalues();
+  const Eigen::Vector2d lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(
+                                     scaled_free_hessian<2>(ev).hs, Eigen::EigenvaluesOnly)
+                                     .eigenvalues();
   out.negative_hessian_eigenvalues = static_cast<int>((lambda.array() < 0.0).count());
   out.near_parallel_measure =
       lambda.cwiseAbs().minCoeff() / std::max(ev.g.norm() / ctx.section_size, 1e-300);
@@ -561,36 +569,34 @@ std::vector<double> msms_face_point_weights(const SuperellipseSection& section, 
   return weights;
 }
 
+void msms_face_point_kernel(const BeamSurface& a, const BeamSurface& b, double penalty,
+                            double zeta_a, double theta_a, const Eigen::Vector4d& start,
+                            bool start_valid, const MsmsLocalOptions& options, bool with_tangent,
+                            MsmsPairResult& out) {
+  const RingContext ctx{a, b, options, internal::msms_section_size(a, b)};
+  MsmsLocalEvaluation ev;
+  out.local = solve_face_point(ctx, zeta_a, theta_a, start, start_valid, ev);
+  out.active = out.local.in_contact;
+  clear_response(out);
+  if (!out.active) return;
+  // (5.14) with only [ζ_B, θ_B] free.
+  Mat4 h_inverse = Mat4::Zero();
+  if (with_tangent) {
+    const ScaledFreeHessian<2> h = scaled_free_hessian<2>(ev);
+    h_inverse.bottomRightCorner<2, 2>() = h.d.asDiagonal() * h.hs.inverse() * h.d.asDiagonal();
+  }
+  internal::msms_penalty_response(a, b, ev, penalty, h_inverse, with_tangent, out.residual,
+                                  out.tangent, out.energy, out.force_on_a,
+                                  out.moment_on_a_about_axis_point);
+}
+
 void msms_face_point_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNodes& b,
                             double penalty, double zeta_a, double theta_a,
                             const Eigen::Vector4d& start, bool start_valid,
                             const MsmsLocalOptions& options, bool with_tangent,
                             MsmsPairResult& out) {
-  const BeamSurface surface_a(a);
-  const BeamSurface surface_b(b);
-  const RingContext ctx{surface_a, surface_b, options,
-                        internal::msms_section_size(surface_a, surface_b)};
-  MsmsLocalEvaluation ev;
-  out.local = solve_face_point(ctx, zeta_a, theta_a, start, start_valid, ev);
-  out.active = out.local.in_contact;
-  out.energy = 0.0;
-  out.force_on_a.setZero();
-  out.moment_on_a_about_axis_point.setZero();
-  out.tangent.setZero();
-  if (!out.active) {
-    out.residual.setZero();
-    return;
-  }
-  Mat4 h_inverse = Mat4::Zero();
-  if (with_tangent) {
-    const Eigen::Vector2d d = internal::msms_column_scaling(ev).tail<2>();
-    const Eigen::Matrix2d hs =
-        d.asDiagonal() * ev.hessian.bottomRightCorner<2, 2>() * d.asDiagonal();
-    h_inverse.bottomRightCorner<2, 2>() = d.asDiagonal() * hs.inverse() * d.asDiagonal();
-  }
-  internal::msms_penalty_response(surface_a, surface_b, ev, penalty, h_inverse, with_tangent,
-                                  out.residual, out.tangent, out.energy, out.force_on_a,
-                                  out.moment_on_a_about_axis_point);
+  msms_face_point_kernel(BeamSurface(a), BeamSurface(b), penalty, zeta_a, theta_a, start,
+                         start_valid, options, with_tangent, out);
 }
 
 void scale_into_blend(double share, const MsmsPairVector& share_gradient,

@@ -110,6 +110,11 @@ void msms_face_point_kernel(const ElementSurfaceNodes& a, const ElementSurfaceNo
                             const Eigen::Vector4d& start, bool start_valid,
                             const MsmsLocalOptions& options, bool with_tangent,
                             MsmsPairResult& out);
+/// Same, on surfaces already built (the contact builds them once per pair, not per point).
+void msms_face_point_kernel(const BeamSurface& a, const BeamSurface& b, double penalty,
+                            double zeta_a, double theta_a, const Eigen::Vector4d& start,
+                            bool start_valid, const MsmsLocalOptions& options, bool with_tangent,
+                            MsmsPairResult& out);
 
 /// One contribution scaled into the blend (5.16): with its share σ (1 − λ for the single
 /// point, λ w_k for ring point k) and σ's gradient and Hessian, the residual becomes

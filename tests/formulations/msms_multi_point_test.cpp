@@ -197,6 +197,32 @@ test_support::Evaluator ring_evaluator(const Pair& pair, double zeta,
   };
 }
 
+// The assertions of a point kernel's finite-difference check at one configuration.
+void expect_kernel_matches_finite_differences(const test_support::Evaluator& evaluate,
+                                              const std::string& where) {
+  const test_support::DerivativeErrors errors =
+      test_support::check_derivatives(evaluate, Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-7));
+  EXPECT_LT(errors.residual, 1e-6) << where << ": " << errors.worst_residual;
+  EXPECT_LT(errors.tangent, 1e-6) << where << ": " << errors.worst;
+  EXPECT_LT(errors.asymmetry, 1e-10) << where;
+}
+
+// The tangent error of `exact` with the coupling between A's first and B's first node
+// displacements removed (what a point's sensitivity contributes): the finite-difference
+// check must see it.
+double tangent_error_without_the_coupling(const test_support::Evaluator& exact) {
+  const test_support::Evaluator crippled = [&](const Eigen::VectorXd& delta, bool with_tangent) {
+    test_support::Evaluated e = exact(delta, with_tangent);
+    if (with_tangent) {
+      e.tangent.block<3, 3>(0, 12).setZero();
+      e.tangent.block<3, 3>(12, 0).setZero();
+    }
+    return e;
+  };
+  return test_support::check_derivatives(crippled, Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-7))
+      .tangent;
+}
+
 TEST(MsmsRingPointTest, ResidualAndTangentMatchFiniteDifferences) {
   std::mt19937 rng(17);
   int checked = 0;
@@ -212,12 +238,9 @@ TEST(MsmsRingPointTest, ResidualAndTangentMatchFiniteDifferences) {
                               true, base);
         ASSERT_TRUE(base.active) << angle << " " << zeta << " " << to_string(base.local.status);
         ASSERT_EQ(base.local.status, LocalStatus::converged);
-        const test_support::DerivativeErrors errors =
-            test_support::check_derivatives(ring_evaluator(pair, zeta, base.local.c),
-                                            Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-7));
-        EXPECT_LT(errors.residual, 1e-6) << angle << " " << zeta << ": " << errors.worst_residual;
-        EXPECT_LT(errors.tangent, 1e-6) << angle << " " << zeta << ": " << errors.worst;
-        EXPECT_LT(errors.asymmetry, 1e-10);
+        expect_kernel_matches_finite_differences(
+            ring_evaluator(pair, zeta, base.local.c),
+            std::to_string(angle) + "° ζ " + std::to_string(zeta));
         ++checked;
       }
     }
@@ -235,19 +258,7 @@ TEST(MsmsRingPointTest, TangentWithoutTheRingSensitivityIsWrong) {
                         msms_ring_initial_guess(pair.a, pair.b, 0.25), MsmsLocalOptions{}, true,
                         base);
   ASSERT_TRUE(base.active);
-  const test_support::Evaluator exact = ring_evaluator(pair, 0.25, base.local.c);
-  const test_support::Evaluator crippled = [&](const Eigen::VectorXd& delta, bool with_tangent) {
-    test_support::Evaluated e = exact(delta, with_tangent);
-    if (with_tangent) {
-      // The rigid part only: remove the rotational blocks' coupling through the point.
-      e.tangent.block<3, 3>(0, 12).setZero();
-      e.tangent.block<3, 3>(12, 0).setZero();
-    }
-    return e;
-  };
-  const test_support::DerivativeErrors errors =
-      test_support::check_derivatives(crippled, Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-7));
-  EXPECT_GT(errors.tangent, 1e-3);
+  EXPECT_GT(tangent_error_without_the_coupling(ring_evaluator(pair, 0.25, base.local.c)), 1e-3);
 }
 
 // The whole formulation through the contact layer (single point, ring points, blend):
@@ -410,14 +421,10 @@ TEST(MsmsFacePointTest, ResidualAndTangentMatchFiniteDifferences) {
           ASSERT_TRUE(base.active)
               << section.n() << " " << angle << " " << zeta << " " << to_string(base.local.status);
           ASSERT_EQ(base.local.status, LocalStatus::converged);
-          const test_support::DerivativeErrors errors =
-              test_support::check_derivatives(face_point_evaluator(pair, zeta, theta, base.local.c),
-                                              Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-7));
-          EXPECT_LT(errors.residual, 1e-6)
-              << section.n() << " " << angle << " " << zeta << ": " << errors.worst_residual;
-          EXPECT_LT(errors.tangent, 1e-6)
-              << section.n() << " " << angle << " " << zeta << ": " << errors.worst;
-          EXPECT_LT(errors.asymmetry, 1e-10);
+          expect_kernel_matches_finite_differences(
+              face_point_evaluator(pair, zeta, theta, base.local.c),
+              "n " + std::to_string(section.n()) + " " + std::to_string(angle) + "° ζ " +
+                  std::to_string(zeta) + " θ " + std::to_string(theta));
           ++checked;
         }
       }
@@ -427,7 +434,7 @@ TEST(MsmsFacePointTest, ResidualAndTangentMatchFiniteDifferences) {
 }
 
 TEST(MsmsFacePointTest, TangentWithoutTheProjectionSensitivityIsWrong) {
-  // The check above can fail: the tangent with the H_yy⁻¹ term of (5.14) left out.
+  // The check above can fail: a tangent without the coupling through the point is caught.
   std::mt19937 rng(5);
   const SuperellipseSection section(0.05, 0.05, 20.0);
   const Pair pair = near_parallel_pair(section, 0.7, 0.006, 0.1, &rng);
@@ -435,18 +442,9 @@ TEST(MsmsFacePointTest, TangentWithoutTheProjectionSensitivityIsWrong) {
   msms_face_point_kernel(pair.a, pair.b, kPenalty, 0.25, 0.5 * kPi, Eigen::Vector4d::Zero(), false,
                          MsmsLocalOptions{}, true, base);
   ASSERT_TRUE(base.active);
-  const test_support::Evaluator exact = face_point_evaluator(pair, 0.25, 0.5 * kPi, base.local.c);
-  const test_support::Evaluator crippled = [&](const Eigen::VectorXd& delta, bool with_tangent) {
-    test_support::Evaluated e = exact(delta, with_tangent);
-    if (with_tangent) {
-      e.tangent.block<3, 3>(0, 12).setZero();
-      e.tangent.block<3, 3>(12, 0).setZero();
-    }
-    return e;
-  };
-  const test_support::DerivativeErrors errors =
-      test_support::check_derivatives(crippled, Eigen::VectorXd::Constant(kMsmsPairDofs, 1e-7));
-  EXPECT_GT(errors.tangent, 1e-3);
+  EXPECT_GT(
+      tangent_error_without_the_coupling(face_point_evaluator(pair, 0.25, 0.5 * kPi, base.local.c)),
+      1e-3);
 }
 
 // Face points through the contact layer: near-square sections (n = 20) at 1° (face points
